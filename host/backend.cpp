@@ -1,0 +1,121 @@
+#include "backend.h"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "check.h"
+#include "error.h"
+
+namespace vkshade {
+
+void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry) {
+    if (geometry.positions.size() >= (1ull << 32) || geometry.triangles.size() >= (1ull << 32) - 1)
+        throw InputError("geometry: more than 2^32 vertices or triangles");
+    g.vertexCount = std::uint32_t(geometry.positions.size());
+    g.triangleCount = std::uint32_t(geometry.triangles.size());
+    g.itemCount = std::uint32_t(geometry.items.size());
+
+    // Every vertex belongs to the draw item of the triangles that use it.
+    std::vector<std::uint32_t> vertexItem(g.vertexCount, 0);
+    for (const glm::uvec4& t : geometry.triangles) vertexItem[t.x] = vertexItem[t.y] = vertexItem[t.z] = t.w;
+
+    std::vector<glm::vec4> positions(std::max<std::size_t>(g.vertexCount, 1));
+    std::vector<glm::vec4> normals(positions.size(), glm::vec4(0.0f));
+    for (std::uint32_t i = 0; i < g.vertexCount; ++i) {
+        float item;
+        std::memcpy(&item, &vertexItem[i], sizeof item);
+        positions[i] = glm::vec4(geometry.positions[i], item);
+        if (i < geometry.normals.size()) normals[i] = glm::vec4(geometry.normals[i], 0.0f);
+    }
+    std::vector<glm::uvec4> triangles(geometry.triangles.begin(), geometry.triangles.end());
+    if (triangles.empty()) triangles.push_back(glm::uvec4(0));
+
+    auto make = [&](vk::Buffer& b, const void* data, std::size_t bytes) {
+        vk::createBuffer(b, ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::uploadBuffer(ctx, pool, b, data, bytes);
+        g.bytes += bytes;
+    };
+    g.bytes = 0;
+    make(g.positions, positions.data(), positions.size() * sizeof(glm::vec4));
+    make(g.normals, normals.data(), normals.size() * sizeof(glm::vec4));
+    make(g.triangles, triangles.data(), triangles.size() * sizeof(glm::uvec4));
+}
+
+void destroyGeometry(GpuGeometry& g, const vk::Context& ctx) {
+    vk::destroyBuffer(g.positions, ctx);
+    vk::destroyBuffer(g.normals, ctx);
+    vk::destroyBuffer(g.triangles, ctx);
+    g = {};
+}
+
+gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std::uint32_t triangleCount) {
+    gpu::FrameGpu g{};
+    g.viewProj = projectionMatrix(f.camera, f.width, f.height) * viewMatrix(f.camera);
+    g.eye = glm::vec4(f.camera.eye, 1.0f);
+    g.ambient = glm::vec4(f.ambient, 0.0f);
+    g.background = glm::vec4(f.background, 1.0f);
+    // Guard band: |window - centre| <= kGuardBandPixels, i.e. |ndc| <= 2 G / size.
+    g.viewport = glm::vec4(float(f.width), float(f.height), 2.0f * gpu::kGuardBandPixels / float(f.width),
+                           2.0f * gpu::kGuardBandPixels / float(f.height));
+    g.size = glm::uvec4(f.width, f.height, (f.width + gpu::kTileSize - 1) / gpu::kTileSize,
+                        (f.height + gpu::kTileSize - 1) / gpu::kTileSize);
+    g.counts = glm::uvec4(vertexCount, triangleCount, std::uint32_t(f.lights.size()), 0);
+    g.options = glm::uvec4(f.interpolation == Interpolation::Perspective ? gpu::kInterpolationPerspective
+                                                                         : gpu::kInterpolationScreen,
+                           f.cull == Cull::Back ? gpu::kCullBack : gpu::kCullNone, 0, 0);
+    return g;
+}
+
+std::vector<gpu::ItemGpu> makeItemsGpu(const FrameParams& f, std::uint32_t itemCount) {
+    if (f.materials.size() != itemCount || f.shading.size() != itemCount)
+        throw std::invalid_argument("frame has " + std::to_string(f.materials.size()) + " materials and " +
+                                    std::to_string(f.shading.size()) + " shading models for " +
+                                    std::to_string(itemCount) + " draw items");
+    std::vector<gpu::ItemGpu> items(std::max<std::uint32_t>(itemCount, 1));
+    for (std::uint32_t i = 0; i < itemCount; ++i) {
+        const Material& m = f.materials[i];
+        items[i].ka = glm::vec4(m.ka, 0.0f);
+        items[i].kd = glm::vec4(m.kd, 0.0f);
+        items[i].ks = glm::vec4(m.ks, m.shininess);
+        items[i].info = glm::uvec4(std::uint32_t(f.shading[i]), 0, 0, 0);
+    }
+    return items;
+}
+
+static_assert(std::uint32_t(Shading::Constant) == gpu::kShadingConstant);
+static_assert(std::uint32_t(Shading::Flat) == gpu::kShadingFlat);
+static_assert(std::uint32_t(Shading::Gouraud) == gpu::kShadingGouraud);
+static_assert(std::uint32_t(Shading::Phong) == gpu::kShadingPhong);
+
+std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f) {
+    std::vector<gpu::LightGpu> lights(std::max<std::size_t>(f.lights.size(), 1));
+    for (std::size_t i = 0; i < f.lights.size(); ++i) {
+        const Light& l = f.lights[i];
+        if (l.type == Light::Type::Point)
+            lights[i].position = glm::vec4(l.position, 1.0f);
+        else
+            lights[i].position = glm::vec4(-glm::normalize(l.direction), 0.0f);
+        lights[i].intensity = glm::vec4(l.intensity, 0.0f);
+        lights[i].attenuation = glm::vec4(l.attenuation, 0.0f);
+    }
+    return lights;
+}
+
+void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel) {
+    const std::uint32_t limit = ctx.properties.limits.maxImageDimension2D;
+    if (width <= 0 || height <= 0 || std::uint32_t(width) > limit || std::uint32_t(height) > limit)
+        throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " is beyond the device's limit of " + std::to_string(limit) + " pixels a side");
+    // Budget: per-pixel buffers may use at most half of the largest device heap.
+    VkDeviceSize heap = 0;
+    for (std::uint32_t i = 0; i < ctx.memoryProperties.memoryHeapCount; ++i)
+        heap = std::max(heap, ctx.memoryProperties.memoryHeaps[i].size);
+    double need = double(width) * double(height) * double(bytesPerPixel);
+    if (need > double(heap) / 2)
+        throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) + " needs " +
+                         std::to_string(std::llround(need / 1048576.0)) + " MiB, beyond the memory budget of " +
+                         std::to_string(heap / 2 / 1048576) + " MiB (half the device's largest heap)");
+}
+
+} // namespace vkshade

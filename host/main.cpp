@@ -1,0 +1,109 @@
+// The vkshade command line: a thin client of the renderer API.
+// Exit codes: 0 success, 1 rendering failed, 2 bad input.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "geometry.h"
+#include "image.h"
+#include "renderer.h"
+#include "scene.h"
+
+namespace {
+
+using namespace vkshade;
+
+struct RenderArgs {
+    std::string scene, output, shading, size, interpolation, backend = "compute", device;
+    bool verbose = false;
+};
+
+// "WxH" -> (W, H); throws InputError.
+std::pair<int, int> parseSize(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
+        throw InputError("--size: expected WIDTHxHEIGHT with positive integers, got '" + s + "'");
+    return {w, h};
+}
+
+int renderCommand(const RenderArgs& a) {
+    Scene scene = loadScene(a.scene);
+    std::optional<Shading> shading;
+    if (!a.shading.empty()) {
+        shading = parseShading(a.shading);
+        if (!shading) throw InputError("--shading: expected constant, flat, gouraud or phong, got '" + a.shading + "'");
+    }
+    if (!a.interpolation.empty()) {
+        auto i = parseInterpolation(a.interpolation);
+        if (!i) throw InputError("--interpolation: expected screen or perspective, got '" + a.interpolation + "'");
+        scene.interpolation = *i;
+    }
+    if (!a.size.empty()) std::tie(scene.width, scene.height) = parseSize(a.size);
+    auto backend = parseBackend(a.backend);
+    if (!backend) throw InputError("--backend: expected compute or raster, got '" + a.backend + "'");
+
+    Geometry geometry = loadGeometry(scene);
+    for (const std::string& w : geometry.warnings) std::cerr << "vkshade: warning: " << w << "\n";
+
+    RendererOptions options;
+    options.backend = *backend;
+    options.device = a.device;
+    Renderer renderer(options);
+    if (a.verbose)
+        std::cerr << "vkshade: device: " << renderer.deviceName() << " (" << renderer.driverInfo() << ")\n";
+    renderer.upload(geometry);
+    Image image = renderer.render(frameFromScene(scene, geometry, shading));
+
+    std::vector<std::string> messages = renderer.takeValidationMessages();
+    for (const std::string& m : messages) std::cerr << "vkshade: validation " << m << "\n";
+    if (!messages.empty()) throw RenderError(std::to_string(messages.size()) + " Vulkan validation messages");
+
+    if (a.verbose) {
+        for (const PassTime& p : renderer.stats().passes) std::cerr << "vkshade: " << p.name << " " << p.ms << " ms\n";
+        std::cerr << "vkshade: " << geometry.triangles.size() << " triangles, " << renderer.stats().workItems
+                  << " work items, " << renderer.stats().deviceBytes / 1048576.0 << " MiB of device memory\n";
+    }
+    writeImage(image, a.output);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"vkshade: polygon shading (constant, flat, Gouraud, Phong) in Vulkan compute shaders"};
+    app.require_subcommand(1);
+
+    RenderArgs r;
+    CLI::App* render = app.add_subcommand("render", "Render a scene file (scene format v1) to an image");
+    render->add_option("scene", r.scene, "Scene file (JSON, scene format v1)")->required();
+    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
+    render->add_option("--shading", r.shading, "Override every object's shading: constant, flat, gouraud, phong");
+    render->add_option("--size", r.size, "Override the image size, WIDTHxHEIGHT");
+    render->add_option("--interpolation", r.interpolation, "Override the interpolation: screen or perspective");
+    render->add_option("--backend", r.backend, "compute (vkshade's compute pipeline, default) or raster "
+                                               "(Vulkan's graphics pipeline)");
+    render->add_option("--device", r.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
+    render->add_flag("-v,--verbose", r.verbose, "Print the device, pass timings and memory use");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+
+    try {
+        if (*render) return renderCommand(r);
+    } catch (const InputError& e) {
+        std::cerr << "vkshade: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "vkshade: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,97 @@
+// The scene file format v1 (shared/spec/scene-v1.md) as plain data.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace vkshade {
+
+enum class Shading { Constant, Flat, Gouraud, Phong };
+enum class Interpolation { Screen, Perspective };
+enum class NormalsMode { Auto, Average, Provided };
+enum class Cull { None, Back };
+
+struct Camera {
+    glm::vec3 eye{0.0f};
+    glm::vec3 target{0.0f, 0.0f, -1.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fovY = 45.0f; // degrees
+    float zNear = 0.1f;
+    float zFar = 100.0f;
+};
+
+struct Light {
+    enum class Type { Point, Directional };
+    Type type = Type::Point;
+    glm::vec3 position{0.0f};  // point lights
+    glm::vec3 direction{0.0f, -1.0f, 0.0f}; // directional lights: the direction light travels
+    glm::vec3 intensity{1.0f};
+    glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // f = 1 / (c + l*d + q*d^2)
+};
+
+struct Material {
+    glm::vec3 ka{0.2f};
+    glm::vec3 kd{0.8f};
+    glm::vec3 ks{0.5f};
+    float shininess = 32.0f;
+};
+
+// A scene's material block overrides the mesh's own material field by field.
+struct MaterialOverride {
+    std::optional<glm::vec3> ka, kd, ks;
+    std::optional<float> shininess;
+};
+
+struct Transform {
+    glm::vec3 translate{0.0f};
+    glm::vec3 rotate{0.0f}; // degrees about x, then y, then z
+    glm::vec3 scale{1.0f};
+};
+
+struct SceneObject {
+    std::filesystem::path mesh; // absolute, or relative to the working directory
+    Transform transform;
+    MaterialOverride material;
+    std::optional<Shading> shading; // falls back to Scene::shading
+};
+
+struct Scene {
+    std::filesystem::path file; // where it was loaded from (for messages)
+    int width = 0;
+    int height = 0;
+    glm::vec3 background{0.0f};
+    Camera camera;
+    Shading shading = Shading::Phong;
+    Interpolation interpolation = Interpolation::Screen;
+    NormalsMode normals = NormalsMode::Auto;
+    Cull cull = Cull::None;
+    glm::vec3 ambient{0.0f};
+    std::vector<Light> lights;
+    std::vector<SceneObject> objects;
+};
+
+// Parses a scene from JSON text. Mesh paths are resolved relative to file's
+// folder. Throws InputError naming file, the JSON pointer and the problem.
+Scene parseScene(std::string_view json, const std::filesystem::path& file);
+
+// Reads and parses a scene file. Throws InputError.
+Scene loadScene(const std::filesystem::path& file);
+
+// Model matrix M = T * Rz * Ry * Rx * S.
+glm::mat4 modelMatrix(const Transform& t);
+
+// Right-handed look-at view matrix and a Vulkan projection (depth [0, 1],
+// world up at the top of the image, i.e. clip-space y points down).
+glm::mat4 viewMatrix(const Camera& c);
+glm::mat4 projectionMatrix(const Camera& c, int width, int height);
+
+const char* toString(Shading s);
+std::optional<Shading> parseShading(std::string_view s);
+std::optional<Interpolation> parseInterpolation(std::string_view s);
+
+} // namespace vkshade

@@ -1,0 +1,8 @@
+# GLSL passes compiled to SPIR-V headers at build time (see cmake/Shaders.cmake).
+vkshade_add_shaders(TARGET vkshade_shaders SOURCES
+  vertex.comp
+  setup.comp
+  args.comp
+  raster.comp
+  shade.comp
+)

@@ -1,0 +1,38 @@
+// The descriptor set every compute pass shares (bindings in config.h) and the
+// index helper that matches vk::dispatch1D.
+#ifndef VKSHADE_BINDINGS_H
+#define VKSHADE_BINDINGS_H
+
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+
+#include "config.h"
+#include "types.h"
+
+layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
+layout(set = 0, binding = kBindingPositions, std430) readonly buffer Positions { vec4 positions[]; };
+layout(set = 0, binding = kBindingNormals, std430) readonly buffer Normals { vec4 normals[]; };
+layout(set = 0, binding = kBindingTriangles, std430) readonly buffer Triangles { uvec4 triangles[]; };
+layout(set = 0, binding = kBindingItems, std430) readonly buffer Items { ItemGpu items[]; };
+layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
+layout(set = 0, binding = kBindingVertexOut, std430) buffer VertexOuts { VertexOut vertexOut[]; };
+layout(set = 0, binding = kBindingFaceColor, std430) buffer FaceColors { vec4 faceColor[]; };
+layout(set = 0, binding = kBindingVisibility, std430) buffer Visibility { uint64_t visibility[]; };
+// The same buffer as 32-bit words (little-endian: word 2i + 1 is pixel i's depth).
+layout(set = 0, binding = kBindingVisibility, std430) buffer VisibilityWords { uint visibilityWords[]; };
+layout(set = 0, binding = kBindingWork, std430) buffer Work { uvec2 work[]; };
+layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counters counters; };
+layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
+
+layout(push_constant) uniform Push {
+    uint count; // invocations this dispatch covers (vk::dispatch1D)
+    uint first; // first triangle of the batch
+} push;
+
+// Linear invocation index of a dispatch1D dispatch (groups folded into y).
+uint linearIndex() {
+    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x +
+           gl_LocalInvocationID.x;
+}
+
+#endif

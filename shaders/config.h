@@ -1,0 +1,68 @@
+// Constants read by both the C++ host and the GLSL passes, each with its reason.
+#ifndef VKSHADE_CONFIG_H
+#define VKSHADE_CONFIG_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#define VKSHADE_CONST(type, name, value) inline constexpr type name = value
+namespace vkshade::gpu {
+using uint = std::uint32_t;
+#else
+#define VKSHADE_CONST(type, name, value) const type name = value
+#endif
+
+// Window coordinates snap to 1/256 pixel (8 fractional bits), as Vulkan
+// implementations do (lavapipe reports subPixelPrecisionBits = 8).
+VKSHADE_CONST(int, kSubpixelBits, 8);
+VKSHADE_CONST(int, kSubpixelOne, 256);
+
+// Window coordinates are clipped to +-2^20 pixels around the image centre (a
+// guard band far outside any image): snapped coordinates then fit in 29 bits
+// and edge-function products in int64.
+VKSHADE_CONST(float, kGuardBandPixels, 1048576.0);
+
+// A clipped triangle has at most 3 + 6 vertices (near, far and four guard planes).
+VKSHADE_CONST(int, kMaxPolygon, 9);
+
+// Large triangles are rasterized as (triangle, tile) work items of 16x16
+// pixels, so a full-screen triangle spreads over many invocations; triangles
+// whose bounding box holds at most kSmallTrianglePixels pixels are rasterized
+// by their setup invocation directly.
+VKSHADE_CONST(uint, kTileSize, 16u);
+VKSHADE_CONST(uint, kSmallTrianglePixels, 256u);
+
+// Workgroup sizes (specialization constants 0 and 1 of every pass).
+VKSHADE_CONST(uint, kGroupSize1D, 64u);
+VKSHADE_CONST(uint, kGroupSize2D, 8u);
+
+// Shading models and interpolation modes as the passes see them.
+VKSHADE_CONST(uint, kShadingConstant, 0u);
+VKSHADE_CONST(uint, kShadingFlat, 1u);
+VKSHADE_CONST(uint, kShadingGouraud, 2u);
+VKSHADE_CONST(uint, kShadingPhong, 3u);
+VKSHADE_CONST(uint, kInterpolationScreen, 0u);
+VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
+VKSHADE_CONST(uint, kCullNone, 0u);
+VKSHADE_CONST(uint, kCullBack, 1u);
+
+// Descriptor bindings of set 0, shared by every compute pass.
+VKSHADE_CONST(uint, kBindingFrame, 0u);      // uniform FrameGpu
+VKSHADE_CONST(uint, kBindingPositions, 1u);  // vec4 per vertex: world xyz, w = draw item (uint bits)
+VKSHADE_CONST(uint, kBindingNormals, 2u);    // vec4 per vertex: world unit normal
+VKSHADE_CONST(uint, kBindingTriangles, 3u);  // uvec4 per triangle: i0, i1, i2, draw item
+VKSHADE_CONST(uint, kBindingItems, 4u);      // ItemGpu per draw item
+VKSHADE_CONST(uint, kBindingLights, 5u);     // LightGpu per light
+VKSHADE_CONST(uint, kBindingVertexOut, 6u);  // VertexOut per vertex
+VKSHADE_CONST(uint, kBindingFaceColor, 7u);  // vec4 per triangle (flat shading)
+VKSHADE_CONST(uint, kBindingVisibility, 8u); // uint64 per pixel: depth bits << 32 | triangle
+VKSHADE_CONST(uint, kBindingWork, 9u);       // uvec2 per work item: triangle, tile
+VKSHADE_CONST(uint, kBindingCounters, 10u);  // Counters
+VKSHADE_CONST(uint, kBindingColor, 11u);     // vec4 per pixel: linear RGB
+VKSHADE_CONST(uint, kBindingCount, 12u);
+
+#ifdef __cplusplus
+} // namespace vkshade::gpu
+#endif
+#undef VKSHADE_CONST
+
+#endif

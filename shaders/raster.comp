@@ -1,0 +1,20 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Raster pass, one invocation per (triangle, tile) work item: the triangle's
+// covered pixels inside the tile go through the depth test.
+#include "bindings.h"
+#include "raster.h"
+
+layout(local_size_x_id = 0) in;
+
+void main() {
+    uint i = linearIndex();
+    if (i >= min(counters.workCount, frame.counts.w)) return;
+    uvec2 item = work[i];
+    uvec4 tri = triangles[item.x];
+    Setup s;
+    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
+    ivec2 tile = ivec2(item.y & 0xffffu, item.y >> 16) * int(kTileSize);
+    ivec4 rect = ivec4(max(s.bounds.xy, tile), min(s.bounds.zw, tile + int(kTileSize) - 1));
+    rasterizeRect(s, item.x, rect);
+}

@@ -1,0 +1,207 @@
+// Triangle setup shared by the setup, raster and shade passes: homogeneous
+// clipping, projection to window coordinates, snapping, culling, bounds, the
+// depth plane, and the scanline spans with Vulkan's top-left fill rule.
+// Conventions: window x right, y down, pixel (x, y) centred at (x + .5, y + .5);
+// snapped coordinates are integers in 1/256 pixel (24.8 fixed point).
+#ifndef VKSHADE_RASTER_H
+#define VKSHADE_RASTER_H
+
+// A triangle clipped in homogeneous clip space. Each vertex keeps its clip
+// position and its clip-space barycentric weights (lambda) with respect to the
+// original triangle, from which every interpolated value is derived.
+struct Polygon {
+    int n;
+    vec4 clip[kMaxPolygon];
+    vec3 bary[kMaxPolygon];
+};
+
+// Signed distance to clip plane k, >= 0 inside. 0: near (z >= 0), 1: far
+// (z <= w), 2-5: the guard band |x| <= gx w, |y| <= gy w; 6-9: the view
+// frustum's sides |x| <= w, |y| <= w (used only to reject, never to clip).
+float planeDistance(vec4 c, int k) {
+    vec2 g = frame.viewport.zw;
+    switch (k) {
+    case 0: return c.z;
+    case 1: return c.w - c.z;
+    case 2: return g.x * c.w - c.x;
+    case 3: return g.x * c.w + c.x;
+    case 4: return g.y * c.w - c.y;
+    case 5: return g.y * c.w + c.y;
+    case 6: return c.w - c.x;
+    case 7: return c.w + c.x;
+    case 8: return c.w - c.y;
+    default: return c.w + c.y;
+    }
+}
+
+// Sutherland-Hodgman against plane k. A new vertex is always computed from
+// the inside end of its edge, so two triangles sharing an edge get the same
+// point and no crack opens along the clip plane.
+void clipAgainst(inout Polygon p, int k) {
+    Polygon o;
+    o.n = 0;
+    for (int i = 0; i < p.n; ++i) {
+        int j = i + 1 == p.n ? 0 : i + 1;
+        float di = planeDistance(p.clip[i], k);
+        float dj = planeDistance(p.clip[j], k);
+        if (di >= 0.0 && o.n < kMaxPolygon) {
+            o.clip[o.n] = p.clip[i];
+            o.bary[o.n] = p.bary[i];
+            o.n++;
+        }
+        if ((di >= 0.0) != (dj >= 0.0) && o.n < kMaxPolygon) {
+            bool iIn = di >= 0.0;
+            float t = iIn ? di / (di - dj) : dj / (dj - di);
+            vec4 cIn = iIn ? p.clip[i] : p.clip[j], cOut = iIn ? p.clip[j] : p.clip[i];
+            vec3 bIn = iIn ? p.bary[i] : p.bary[j], bOut = iIn ? p.bary[j] : p.bary[i];
+            o.clip[o.n] = cIn + (cOut - cIn) * t;
+            o.bary[o.n] = bIn + (bOut - bIn) * t;
+            o.n++;
+        }
+    }
+    p = o;
+}
+
+// Clips the triangle; false when nothing of it can reach the image.
+bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
+    p.n = 3;
+    p.clip[0] = c0; p.clip[1] = c1; p.clip[2] = c2;
+    p.bary[0] = vec3(1, 0, 0); p.bary[1] = vec3(0, 1, 0); p.bary[2] = vec3(0, 0, 1);
+    uint outside = 0u; // planes that need clipping
+    for (int k = 0; k < 10; ++k) {
+        float d0 = planeDistance(c0, k), d1 = planeDistance(c1, k), d2 = planeDistance(c2, k);
+        if (d0 < 0.0 && d1 < 0.0 && d2 < 0.0) return false; // wholly outside one plane
+        if (k < 6 && (d0 < 0.0 || d1 < 0.0 || d2 < 0.0)) outside |= 1u << k;
+        if (!(d0 == d0 && d1 == d1 && d2 == d2)) return false; // NaN
+    }
+    for (int k = 0; k < 6; ++k)
+        if ((outside & (1u << k)) != 0u) {
+            clipAgainst(p, k);
+            if (p.n < 3) return false;
+        }
+    return true;
+}
+
+// Window position of a clip-space point (w > 0 after near clipping), snapped
+// to the 1/256 grid with round-half-to-even.
+ivec2 snapWindow(vec4 c) {
+    vec2 win = (c.xy / c.w + 1.0) * 0.5 * frame.viewport.xy;
+    return ivec2(roundEven(win * float(kSubpixelOne)));
+}
+
+struct Setup {
+    int n;
+    ivec2 v[kMaxPolygon]; // snapped window positions, ordered so the signed area is positive
+    ivec4 bounds;         // covered pixel range x0, y0, x1, y1 (inclusive), clamped to the image
+    vec4 depthPlane;      // z = x + y * (X - X0) + z * (Y - Y0): NDC depth, affine in window space
+    vec2 depthOrigin;     // (X0, Y0)
+};
+
+int floorShift8(int v) { return v >> 8; } // floor(v / 256): arithmetic shift
+
+// Clip, project, snap, cull and bound one triangle. False when it covers
+// nothing: clipped away, zero area after snapping, culled, or off the image.
+bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
+    Polygon p;
+    s.n = 0;
+    if (!clipTriangle(c0, c1, c2, p)) return false;
+    s.n = p.n;
+    float z[kMaxPolygon];
+    for (int k = 0; k < p.n; ++k) {
+        s.v[k] = snapWindow(p.clip[k]);
+        z[k] = p.clip[k].z / p.clip[k].w;
+    }
+    // Twice the signed area in 1/256^2 pixel units (y down): < 0 is counter-clockwise
+    // as the viewer sees it, i.e. front-facing (Vulkan's positive area).
+    int64_t area = 0;
+    for (int k = 1; k + 1 < p.n; ++k) {
+        i64vec2 e1 = i64vec2(s.v[k] - s.v[0]), e2 = i64vec2(s.v[k + 1] - s.v[0]);
+        area += e1.x * e2.y - e1.y * e2.x;
+    }
+    if (area == 0) return false;
+    if (frame.options.y == kCullBack && area > 0) return false;
+    if (area < 0) { // reverse so that the area is positive
+        for (int k = 0; k < p.n / 2; ++k) {
+            ivec2 tv = s.v[k]; s.v[k] = s.v[p.n - 1 - k]; s.v[p.n - 1 - k] = tv;
+            float tz = z[k]; z[k] = z[p.n - 1 - k]; z[p.n - 1 - k] = tz;
+        }
+    }
+    ivec2 lo = s.v[0], hi = s.v[0];
+    for (int k = 1; k < p.n; ++k) { lo = min(lo, s.v[k]); hi = max(hi, s.v[k]); }
+    // Pixel x is inside [lo, hi] when lo <= 256 x + 128 <= hi.
+    ivec2 first = ivec2(floorShift8(lo.x - 128 + 255), floorShift8(lo.y - 128 + 255));
+    ivec2 last = ivec2(floorShift8(hi.x - 128), floorShift8(hi.y - 128));
+    first = max(first, ivec2(0));
+    last = min(last, ivec2(frame.size.xy) - 1);
+    if (first.x > last.x || first.y > last.y) return false;
+    s.bounds = ivec4(first, last);
+
+    // Depth plane from the fan triangle (0, k, k+1) of largest area.
+    int best = 1;
+    float bestArea = -1.0;
+    for (int k = 1; k + 1 < p.n; ++k) {
+        vec2 e1 = vec2(s.v[k] - s.v[0]), e2 = vec2(s.v[k + 1] - s.v[0]);
+        float a = abs(e1.x * e2.y - e1.y * e2.x);
+        if (a > bestArea) { bestArea = a; best = k; }
+    }
+    vec2 o = vec2(s.v[0]) / float(kSubpixelOne);
+    vec2 e1 = vec2(s.v[best]) / float(kSubpixelOne) - o, e2 = vec2(s.v[best + 1]) / float(kSubpixelOne) - o;
+    float dz1 = z[best] - z[0], dz2 = z[best + 1] - z[0];
+    float det = e1.x * e2.y - e1.y * e2.x;
+    s.depthPlane = vec4(z[0], (dz1 * e2.y - dz2 * e1.y) / det, (e1.x * dz2 - e2.x * dz1) / det, 0.0);
+    s.depthOrigin = o;
+    return true;
+}
+
+int64_t floorDiv(int64_t a, int64_t b) { // b > 0
+    int64_t q = a / b;
+    return (q * b != a && a < 0) ? q - 1 : q;
+}
+
+// The pixels of row y covered by the polygon, intersected with [x0, x1]:
+// for each edge a -> b, E(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x)
+// must be > 0, or == 0 on a top edge (dy == 0, dx > 0) or a left edge (dy < 0).
+// With p.x = 256 x + 128, E is linear in x, so each edge bounds x from one side.
+ivec2 coveredSpan(Setup s, int y, int x0, int x1) {
+    int64_t py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
+    int64_t lo = x0, hi = x1;
+    for (int k = 0; k < s.n; ++k) {
+        ivec2 a = s.v[k], b = s.v[k + 1 == s.n ? 0 : k + 1];
+        int64_t dx = int64_t(b.x - a.x), dy = int64_t(b.y - a.y);
+        bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        // E(x) - bias = K - 256 dy x, and the pixel is covered when it is >= 0.
+        int64_t K = dx * (py - a.y) - dy * (int64_t(kSubpixelOne / 2) - a.x) - (topLeft ? 0 : 1);
+        if (dy == 0) {
+            if (K < 0) return ivec2(1, 0);
+        } else if (dy > 0) {
+            hi = min(hi, floorDiv(K, dy * kSubpixelOne));
+        } else {
+            lo = max(lo, -floorDiv(K, -dy * kSubpixelOne));
+        }
+    }
+    return lo <= hi ? ivec2(int(lo), int(hi)) : ivec2(1, 0);
+}
+
+// Depth test of every covered pixel of `rect` against the visibility buffer:
+// the key (depth bits << 32 | triangle) makes the smallest depth win and, on
+// equal depth, the triangle that comes first. Depth >= 1 is not drawn.
+void rasterizeRect(Setup s, uint tri, ivec4 rect) {
+    uint width = frame.size.x;
+    for (int y = rect.y; y <= rect.w; ++y) {
+        ivec2 span = coveredSpan(s, y, rect.x, rect.z);
+        float dy = float(y) + 0.5 - s.depthOrigin.y;
+        for (int x = span.x; x <= span.y; ++x) {
+            float z = s.depthPlane.x + s.depthPlane.y * (float(x) + 0.5 - s.depthOrigin.x) + s.depthPlane.z * dy;
+            z = max(z, 0.0);
+            if (!(z < 1.0)) continue;
+            uint bits = floatBitsToUint(z);
+            uint index = uint(y) * width + uint(x);
+            // A plain read of the depth word first: values only decrease, so a
+            // stale read can only cost an atomic, never skip a winning one.
+            if (bits > visibilityWords[2u * index + 1u]) continue;
+            atomicMin(visibility[index], (uint64_t(bits) << 32) | uint64_t(tri));
+        }
+    }
+}
+
+#endif

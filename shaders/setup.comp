@@ -1,0 +1,42 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Setup pass, one invocation per triangle: clip, cull, snap and bound it;
+// evaluate flat shading once at the facet's centroid; rasterize a small
+// triangle right here, or cut a large one's bounds into 16x16 tiles and append
+// one work item per tile for the raster pass.
+#include "bindings.h"
+#include "lighting.h"
+#include "raster.h"
+
+layout(local_size_x_id = 0) in;
+
+void main() {
+    uint t = linearIndex();
+    if (t >= push.count) return;
+    t += push.first;
+    uvec4 tri = triangles[t];
+    Setup s;
+    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
+
+    ItemGpu m = items[tri.w];
+    if (m.info.x == kShadingFlat) {
+        vec3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
+        vec3 N = safeNormalize(cross(p1 - p0, p2 - p0));
+        faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
+    }
+
+    uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
+    if (extent.x * extent.y <= kSmallTrianglePixels) {
+        rasterizeRect(s, t, s.bounds);
+        return;
+    }
+    uvec2 tile0 = uvec2(s.bounds.xy) / kTileSize, tile1 = uvec2(s.bounds.zw) / kTileSize;
+    uint across = tile1.x - tile0.x + 1u;
+    uint count = across * (tile1.y - tile0.y + 1u);
+    uint base = atomicAdd(counters.workCount, count);
+    uint capacity = frame.counts.w;
+    for (uint k = 0u; k < count && base + k < capacity; ++k) {
+        uvec2 tile = tile0 + uvec2(k % across, k / across);
+        work[base + k] = uvec2(t, tile.x | (tile.y << 16));
+    }
+}

@@ -1,0 +1,62 @@
+// Structs shared by the host and the shaders (std140/std430 with vec4-sized
+// members only, so both layouts agree with C++ without padding rules).
+#ifndef VKSHADE_TYPES_H
+#define VKSHADE_TYPES_H
+
+#include "config.h"
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace vkshade::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+#endif
+
+struct FrameGpu {
+    mat4 viewProj;
+    vec4 eye;        // xyz: camera position in world space
+    vec4 ambient;    // xyz: Ia
+    vec4 background; // xyz: linear RGB of uncovered pixels
+    vec4 viewport;   // x, y: width and height in pixels; z, w: guard band in NDC (x, y)
+    uvec4 size;      // x, y: width, height; z, w: tiles across and down
+    uvec4 counts;    // x: vertices, y: triangles, z: lights, w: work-item capacity
+    uvec4 options;   // x: interpolation, y: cull, z: first triangle of this batch, w: unused
+};
+
+struct LightGpu {
+    vec4 position;    // point: xyz, w = 1; directional: xyz = unit vector towards the light, w = 0
+    vec4 intensity;   // xyz: I_i
+    vec4 attenuation; // xyz: c, l, q
+};
+
+struct ItemGpu {
+    vec4 ka;
+    vec4 kd;
+    vec4 ks;   // w: shininess n
+    uvec4 info; // x: shading model
+};
+
+struct VertexOut {
+    vec4 clip;  // clip-space position
+    vec4 color; // xyz: Gouraud intensity (lighting at the vertex)
+};
+
+struct Counters {
+    uint workCount;    // work items appended by setup (may exceed the capacity)
+    uint rasterGroups; // workgroups the raster pass needs
+    uint pad0;
+    uint pad1;
+    uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(FrameGpu) == 176);
+static_assert(sizeof(LightGpu) == 48);
+static_assert(sizeof(ItemGpu) == 64);
+static_assert(sizeof(VertexOut) == 32);
+static_assert(sizeof(Counters) == 32);
+} // namespace vkshade::gpu
+#endif
+
+#endif

@@ -1,0 +1,19 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Vertex pass: world -> clip space for every vertex and, for Gouraud items,
+// the lighting model at the vertex with its normal and position.
+#include "bindings.h"
+#include "lighting.h"
+
+layout(local_size_x_id = 0) in;
+
+void main() {
+    uint i = linearIndex();
+    if (i >= push.count) return;
+    vec4 p = positions[i];
+    ItemGpu m = items[floatBitsToUint(p.w)];
+    vec3 color = vec3(0.0);
+    if (m.info.x == kShadingGouraud) color = lightingModel(p.xyz, normals[i].xyz, m);
+    vertexOut[i].clip = frame.viewProj * vec4(p.xyz, 1.0);
+    vertexOut[i].color = vec4(color, 1.0);
+}

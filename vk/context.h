@@ -1,0 +1,72 @@
+// Instance, device and compute queue. A Context either owns its Vulkan objects
+// or borrows an application's (then it never destroys them).
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace vk {
+
+struct ContextOptions {
+    // Device choice: "" picks the first discrete GPU, else the first device;
+    // an index ("1") or a case-insensitive substring of the device name.
+    // The VKSHADE_DEVICE environment variable overrides it.
+    std::string device;
+    // The Khronos validation layer (with synchronization validation) and a
+    // debug messenger that records every message. VKSHADE_VALIDATION=1 forces it.
+    bool validation = false;
+    // Never map device memory: every upload and readback goes through a
+    // staging buffer, as on a discrete GPU. VKSHADE_FORCE_STAGING=1 forces it.
+    bool forceStaging = false;
+};
+
+struct Context {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    std::uint32_t queueFamily = 0;
+    bool ownsInstance = false;
+    bool ownsDevice = false;
+    bool forceStaging = false;
+    VkPhysicalDeviceProperties properties{};
+    VkPhysicalDeviceMemoryProperties memoryProperties{};
+    std::string driverName; // VkPhysicalDeviceDriverProperties::driverInfo
+
+    // Validation messages recorded by the debug messenger (the library never prints).
+    std::mutex messagesMutex;
+    std::vector<std::string> validationMessages;
+};
+
+// Creates an instance, picks a device and creates it with one compute (and
+// graphics, where available) queue. Throws VulkanError or std::runtime_error
+// with a message that says what to install when there is no Vulkan driver.
+void createContext(Context& ctx, const ContextOptions& options);
+
+// Borrows an application's handles: they must outlive the Context; vkshade
+// never destroys them. The device must have been created with the features
+// returned by requiredFeatures().
+void adoptContext(Context& ctx, VkInstance instance, VkPhysicalDevice physicalDevice, VkDevice device,
+                  std::uint32_t queueFamily, std::uint32_t queueIndex, bool forceStaging);
+
+// Destroys what the Context owns, after waiting for the device to go idle.
+void destroyContext(Context& ctx);
+
+// Names of the device features vkshade needs, for messages and adoptContext.
+bool deviceSupportsVkshade(VkPhysicalDevice physicalDevice, std::string* missing);
+
+// Takes and clears the recorded validation messages.
+std::vector<std::string> takeValidationMessages(Context& ctx);
+
+// The memory type index for a buffer's requirements and preferred properties;
+// falls back to any allowed type. Throws when none fits.
+std::uint32_t findMemoryType(const Context& ctx, std::uint32_t typeBits, VkMemoryPropertyFlags preferred);
+
+std::string deviceTypeName(VkPhysicalDeviceType type);
+
+} // namespace vk

@@ -1,0 +1,128 @@
+#include "program.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "check.h"
+
+namespace vk {
+
+void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const VkDescriptorType> bindings,
+                          VkShaderStageFlags stages, std::uint32_t pushConstantSize) {
+    std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
+    std::uint32_t uniforms = 0, storage = 0;
+    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
+        b[i] = {i, bindings[i], 1, stages, nullptr};
+        (bindings[i] == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ? uniforms : storage)++;
+    }
+    VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    setInfo.bindingCount = std::uint32_t(b.size());
+    setInfo.pBindings = b.data();
+    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &pl.setLayout));
+
+    VkPushConstantRange range = {stages, 0, pushConstantSize};
+    VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layoutInfo.setLayoutCount = 1;
+    layoutInfo.pSetLayouts = &pl.setLayout;
+    layoutInfo.pushConstantRangeCount = pushConstantSize ? 1 : 0;
+    layoutInfo.pPushConstantRanges = &range;
+    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &pl.layout));
+
+    std::vector<VkDescriptorPoolSize> sizes;
+    if (uniforms) sizes.push_back({VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms});
+    if (storage) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storage});
+    VkDescriptorPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    poolInfo.maxSets = 1;
+    poolInfo.poolSizeCount = std::uint32_t(sizes.size());
+    poolInfo.pPoolSizes = sizes.data();
+    VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &pl.pool));
+
+    VkDescriptorSetAllocateInfo alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pl.pool;
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &pl.setLayout;
+    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, &pl.set));
+    pl.bindingCount = std::uint32_t(bindings.size());
+    pl.pushConstantSize = pushConstantSize;
+}
+
+void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx) {
+    if (pl.pool) vkDestroyDescriptorPool(ctx.device, pl.pool, nullptr);
+    if (pl.layout) vkDestroyPipelineLayout(ctx.device, pl.layout, nullptr);
+    if (pl.setLayout) vkDestroyDescriptorSetLayout(ctx.device, pl.setLayout, nullptr);
+    pl = {};
+}
+
+void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::span<const VkDescriptorType> types,
+                      std::span<const Buffer* const> buffers) {
+    if (buffers.size() != pl.bindingCount || types.size() != pl.bindingCount)
+        throw std::logic_error("writeDescriptors: every binding must be given a buffer");
+    std::vector<VkDescriptorBufferInfo> infos(buffers.size());
+    std::vector<VkWriteDescriptorSet> writes(buffers.size());
+    for (std::uint32_t i = 0; i < buffers.size(); ++i) {
+        infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
+        writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[i].dstSet = pl.set;
+        writes[i].dstBinding = i;
+        writes[i].descriptorCount = 1;
+        writes[i].descriptorType = types[i];
+        writes[i].pBufferInfo = &infos[i];
+    }
+    vkUpdateDescriptorSets(ctx.device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);
+}
+
+VkShaderModule createShaderModule(const Context& ctx, std::span<const std::uint32_t> spirv) {
+    VkShaderModuleCreateInfo info = {VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    info.codeSize = spirv.size_bytes();
+    info.pCode = spirv.data();
+    VkShaderModule module;
+    VK_CHECK(vkCreateShaderModule(ctx.device, &info, nullptr, &module));
+    return module;
+}
+
+void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& layout,
+                          std::span<const std::uint32_t> spirv, std::uint32_t localSizeX, std::uint32_t localSizeY,
+                          std::span<const std::uint32_t> specConstants) {
+    p.module = createShaderModule(ctx, spirv);
+    p.localSizeX = localSizeX;
+    p.localSizeY = localSizeY;
+
+    std::vector<std::uint32_t> values = {localSizeX, localSizeY};
+    values.insert(values.end(), specConstants.begin(), specConstants.end());
+    std::vector<VkSpecializationMapEntry> entries(values.size());
+    for (std::uint32_t i = 0; i < values.size(); ++i) entries[i] = {i, i * 4, 4};
+    VkSpecializationInfo spec = {std::uint32_t(entries.size()), entries.data(), values.size() * 4, values.data()};
+
+    VkComputePipelineCreateInfo info = {VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    info.stage.module = p.module;
+    info.stage.pName = "main";
+    info.stage.pSpecializationInfo = &spec;
+    info.layout = layout.layout;
+    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline));
+}
+
+void destroyProgram(Program& p, const Context& ctx) {
+    if (p.pipeline) vkDestroyPipeline(ctx.device, p.pipeline, nullptr);
+    if (p.module) vkDestroyShaderModule(ctx.device, p.module, nullptr);
+    p = {};
+}
+
+void dispatch1D(VkCommandBuffer cmd, const Context& ctx, const Program& p, std::uint64_t count) {
+    if (count == 0) return;
+    std::uint64_t groups = (count + p.localSizeX - 1) / p.localSizeX;
+    std::uint64_t maxX = ctx.properties.limits.maxComputeWorkGroupCount[0];
+    std::uint64_t x = std::min(groups, maxX);
+    std::uint64_t y = (groups + x - 1) / x;
+    if (y > ctx.properties.limits.maxComputeWorkGroupCount[1])
+        throw std::length_error("dispatch of " + std::to_string(count) + " invocations exceeds the device's limits");
+    vkCmdDispatch(cmd, std::uint32_t(x), std::uint32_t(y), 1);
+}
+
+void dispatch2D(VkCommandBuffer cmd, const Program& p, std::uint32_t width, std::uint32_t height) {
+    vkCmdDispatch(cmd, (width + p.localSizeX - 1) / p.localSizeX, (height + p.localSizeY - 1) / p.localSizeY, 1);
+}
+
+} // namespace vk

@@ -1,0 +1,57 @@
+// Compute programs: one SPIR-V module and pipeline per pass, all sharing one
+// descriptor set layout of storage/uniform buffers and one push-constant range.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vulkan/vulkan.h>
+
+#include "buffer.h"
+#include "context.h"
+
+namespace vk {
+
+struct PipelineLayout {
+    VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    std::uint32_t bindingCount = 0;
+    std::uint32_t pushConstantSize = 0;
+};
+
+// bindings[i] is the descriptor type at binding i (one descriptor each), visible
+// to the stages given; one descriptor set is allocated for it.
+void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const VkDescriptorType> bindings,
+                          VkShaderStageFlags stages, std::uint32_t pushConstantSize);
+void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx);
+
+// Points binding i at buffers[i] (whole buffer). Every binding must be given.
+// The set must not be in use by pending GPU work.
+void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::span<const VkDescriptorType> types,
+                      std::span<const Buffer* const> buffers);
+
+struct Program {
+    VkShaderModule module = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    std::uint32_t localSizeX = 1, localSizeY = 1;
+};
+
+VkShaderModule createShaderModule(const Context& ctx, std::span<const std::uint32_t> spirv);
+
+// A compute pipeline whose workgroup size comes from specialization constants
+// 0 and 1 (local_size_x_id = 0, local_size_y_id = 1); specConstants[k] sets id 2 + k.
+void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& layout,
+                          std::span<const std::uint32_t> spirv, std::uint32_t localSizeX, std::uint32_t localSizeY,
+                          std::span<const std::uint32_t> specConstants = {});
+void destroyProgram(Program& p, const Context& ctx);
+
+// Dispatches enough workgroups to cover count invocations along x, folding the
+// group count into y when it exceeds the device's limit. Shaders rebuild the
+// linear index as (group.y * numGroups.x + group.x) * localSize + local.x.
+void dispatch1D(VkCommandBuffer cmd, const Context& ctx, const Program& p, std::uint64_t count);
+
+// Dispatches ceil(width / localSizeX) x ceil(height / localSizeY) workgroups.
+void dispatch2D(VkCommandBuffer cmd, const Program& p, std::uint32_t width, std::uint32_t height);
+
+} // namespace vk

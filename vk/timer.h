@@ -1,0 +1,41 @@
+// GPU timestamps around passes: query 0 marks the frame's start, query k the
+// end of pass k. Times come back in milliseconds from the device's period.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <vulkan/vulkan.h>
+
+#include "context.h"
+
+namespace vk {
+
+struct Timer {
+    VkQueryPool pool = VK_NULL_HANDLE;
+    std::uint32_t capacity = 0;
+    std::uint32_t used = 0;
+    std::vector<std::string> names; // names[k - 1] is the pass ending at query k
+    bool supported = false;
+    double periodNs = 1.0;
+};
+
+void createTimer(Timer& t, const Context& ctx, std::uint32_t capacity);
+void destroyTimer(Timer& t, const Context& ctx);
+
+// Resets the pool and writes the start timestamp.
+void timerBegin(Timer& t, VkCommandBuffer cmd);
+// Writes a timestamp after all previous work; names the pass that just ended.
+void timerMark(Timer& t, VkCommandBuffer cmd, const char* name);
+
+struct PassTime {
+    std::string name;
+    double ms = 0.0;
+};
+
+// Reads the timestamps of a completed submission: one entry per pass and a
+// final "frame" entry from the first to the last timestamp. Empty when the
+// queue does not support timestamps.
+std::vector<PassTime> timerRead(const Timer& t, const Context& ctx);
+
+} // namespace vk
