@@ -4,6 +4,7 @@ add_library(vkshade_core STATIC
   mesh.cpp
   geometry.cpp
   image.cpp
+  procedural.cpp
   backend.cpp
   renderer.cpp
   compute_backend.cpp

@@ -24,6 +24,7 @@ using namespace gpu;
 struct Push {
     std::uint32_t count;
     std::uint32_t first;
+    std::uint32_t stride;
 };
 
 constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
@@ -150,10 +151,11 @@ private:
 
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.set, 0, nullptr);
         auto run1D = [&](const vk::Program& p, std::uint32_t count, std::uint32_t first) {
-            Push push = {count, first};
+            vk::Groups1D groups = vk::groups1D(ctx_, p, count);
+            Push push = {count, first, groups.stride};
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-            vk::dispatch1D(cmd, ctx_, p, count);
+            vk::dispatch1D(cmd, groups);
         };
 
         run1D(vertex_, geometry_.vertexCount, 0);
@@ -164,7 +166,9 @@ private:
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "setup");
 
-        Push push = {ctx_.properties.limits.maxComputeWorkGroupCount[0], 0};
+        // args: push.count is the x limit; the raster pass's row stride follows from it.
+        const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+        Push push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D};
         vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
         vkCmdDispatch(cmd, 1, 1, 1);

@@ -25,14 +25,16 @@ layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counte
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
 
 layout(push_constant) uniform Push {
-    uint count; // invocations this dispatch covers (vk::dispatch1D)
-    uint first; // first triangle of the batch
+    uint count;  // invocations this dispatch covers (vk::dispatch1D)
+    uint first;  // first triangle of the batch
+    uint stride; // invocations per row of workgroups (vk::Groups1D::stride)
 } push;
 
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).
+// The row stride comes from the host: lavapipe (Mesa 22.3) miscomputes
+// arithmetic on gl_WorkGroupSize when it is a specialization constant.
 uint linearIndex() {
-    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x +
-           gl_LocalInvocationID.x;
+    return gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * push.stride;
 }
 
 #endif

@@ -153,33 +153,28 @@ bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
     return true;
 }
 
-int64_t floorDiv(int64_t a, int64_t b) { // b > 0
-    int64_t q = a / b;
-    return (q * b != a && a < 0) ? q - 1 : q;
-}
+// Edge functions of row y at pixel x0 and their step per pixel: for each
+// edge a -> b, E(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x) must be
+// > 0, or == 0 on a top edge (dy == 0, dx > 0) or a left edge (dy < 0); the
+// bias folds that rule in, so a pixel is covered when every biased E >= 0.
+// Pixel centres are at 256 x + 128, so E steps by -256 dy per pixel.
+struct EdgeRow {
+    int64_t e[kMaxPolygon];
+    int64_t step[kMaxPolygon];
+};
 
-// The pixels of row y covered by the polygon, intersected with [x0, x1]:
-// for each edge a -> b, E(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x)
-// must be > 0, or == 0 on a top edge (dy == 0, dx > 0) or a left edge (dy < 0).
-// With p.x = 256 x + 128, E is linear in x, so each edge bounds x from one side.
-ivec2 coveredSpan(Setup s, int y, int x0, int x1) {
+EdgeRow edgeRow(Setup s, int y, int x0) {
+    EdgeRow r;
     int64_t py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
-    int64_t lo = x0, hi = x1;
+    int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2;
     for (int k = 0; k < s.n; ++k) {
         ivec2 a = s.v[k], b = s.v[k + 1 == s.n ? 0 : k + 1];
-        int64_t dx = int64_t(b.x - a.x), dy = int64_t(b.y - a.y);
+        int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
         bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        // E(x) - bias = K - 256 dy x, and the pixel is covered when it is >= 0.
-        int64_t K = dx * (py - a.y) - dy * (int64_t(kSubpixelOne / 2) - a.x) - (topLeft ? 0 : 1);
-        if (dy == 0) {
-            if (K < 0) return ivec2(1, 0);
-        } else if (dy > 0) {
-            hi = min(hi, floorDiv(K, dy * kSubpixelOne));
-        } else {
-            lo = max(lo, -floorDiv(K, -dy * kSubpixelOne));
-        }
+        r.e[k] = dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
+        r.step[k] = -dy * kSubpixelOne;
     }
-    return lo <= hi ? ivec2(int(lo), int(hi)) : ivec2(1, 0);
+    return r;
 }
 
 // Depth test of every covered pixel of `rect` against the visibility buffer:
@@ -188,9 +183,15 @@ ivec2 coveredSpan(Setup s, int y, int x0, int x1) {
 void rasterizeRect(Setup s, uint tri, ivec4 rect) {
     uint width = frame.size.x;
     for (int y = rect.y; y <= rect.w; ++y) {
-        ivec2 span = coveredSpan(s, y, rect.x, rect.z);
+        EdgeRow r = edgeRow(s, y, rect.x);
         float dy = float(y) + 0.5 - s.depthOrigin.y;
-        for (int x = span.x; x <= span.y; ++x) {
+        for (int x = rect.x; x <= rect.z; ++x) {
+            bool inside = true;
+            for (int k = 0; k < s.n; ++k) {
+                inside = inside && r.e[k] >= 0;
+                r.e[k] += r.step[k];
+            }
+            if (!inside) continue;
             float z = s.depthPlane.x + s.depthPlane.y * (float(x) + 0.5 - s.depthOrigin.x) + s.depthPlane.z * dy;
             z = max(z, 0.0);
             if (!(z < 1.0)) continue;

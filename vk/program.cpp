@@ -110,15 +110,18 @@ void destroyProgram(Program& p, const Context& ctx) {
     p = {};
 }
 
-void dispatch1D(VkCommandBuffer cmd, const Context& ctx, const Program& p, std::uint64_t count) {
-    if (count == 0) return;
+Groups1D groups1D(const Context& ctx, const Program& p, std::uint64_t count) {
+    if (count == 0) return {};
     std::uint64_t groups = (count + p.localSizeX - 1) / p.localSizeX;
-    std::uint64_t maxX = ctx.properties.limits.maxComputeWorkGroupCount[0];
-    std::uint64_t x = std::min(groups, maxX);
+    std::uint64_t x = std::min<std::uint64_t>(groups, ctx.properties.limits.maxComputeWorkGroupCount[0]);
     std::uint64_t y = (groups + x - 1) / x;
     if (y > ctx.properties.limits.maxComputeWorkGroupCount[1])
         throw std::length_error("dispatch of " + std::to_string(count) + " invocations exceeds the device's limits");
-    vkCmdDispatch(cmd, std::uint32_t(x), std::uint32_t(y), 1);
+    return {std::uint32_t(x), std::uint32_t(y), std::uint32_t(x * p.localSizeX)};
+}
+
+void dispatch1D(VkCommandBuffer cmd, const Groups1D& g) {
+    if (g.x) vkCmdDispatch(cmd, g.x, g.y, 1);
 }
 
 void dispatch2D(VkCommandBuffer cmd, const Program& p, std::uint32_t width, std::uint32_t height) {

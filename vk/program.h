@@ -46,10 +46,15 @@ void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& 
                           std::span<const std::uint32_t> specConstants = {});
 void destroyProgram(Program& p, const Context& ctx);
 
-// Dispatches enough workgroups to cover count invocations along x, folding the
-// group count into y when it exceeds the device's limit. Shaders rebuild the
-// linear index as (group.y * numGroups.x + group.x) * localSize + local.x.
-void dispatch1D(VkCommandBuffer cmd, const Context& ctx, const Program& p, std::uint64_t count);
+// Enough workgroups to cover count invocations along x, folded into y when
+// the count exceeds the device's limit. Shaders rebuild the linear index as
+// globalInvocation.x + globalInvocation.y * stride.
+struct Groups1D {
+    std::uint32_t x = 0, y = 0;
+    std::uint32_t stride = 0; // invocations per row of workgroups: x * localSizeX
+};
+Groups1D groups1D(const Context& ctx, const Program& p, std::uint64_t count);
+void dispatch1D(VkCommandBuffer cmd, const Groups1D& g);
 
 // Dispatches ceil(width / localSizeX) x ceil(height / localSizeY) workgroups.
 void dispatch2D(VkCommandBuffer cmd, const Program& p, std::uint32_t width, std::uint32_t height);

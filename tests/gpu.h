@@ -1,0 +1,97 @@
+// Helpers for tests that render on the Vulkan device: one Renderer per backend
+// per process (validation on), a failure on any validation message, and small
+// scene builders.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "compare.h"
+#include "geometry.h"
+#include "procedural.h"
+#include "reference.h"
+#include "renderer.h"
+#include "scene.h"
+
+namespace vkshade::test {
+
+inline std::filesystem::path sourceDir() {
+    const char* env = std::getenv("VKSHADE_SOURCE_DIR");
+    return env ? std::filesystem::path(env) : std::filesystem::path(VKSHADE_SOURCE_DIR_DEFAULT);
+}
+
+inline Renderer& rendererFor(Backend backend) {
+    static std::map<Backend, std::unique_ptr<Renderer>> renderers;
+    auto& r = renderers[backend];
+    if (!r) {
+        RendererOptions o;
+        o.backend = backend;
+        o.validation = true;
+        r = std::make_unique<Renderer>(o);
+    }
+    return *r;
+}
+
+// Renders on the GPU and fails the test on any validation message.
+inline Image renderGpu(const Scene& scene, const Geometry& geometry, Backend backend = Backend::Compute) {
+    Renderer& r = rendererFor(backend);
+    r.upload(geometry);
+    Image image = r.render(frameFromScene(scene, geometry));
+    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    return image;
+}
+
+// A scene with one point light, one directional light and ambient light.
+inline Scene basicScene(int width, int height, glm::vec3 eye, glm::vec3 target = glm::vec3(0.0f)) {
+    Scene s;
+    s.file = "test";
+    s.width = width;
+    s.height = height;
+    s.background = {0.05f, 0.05f, 0.08f};
+    s.camera.eye = eye;
+    s.camera.target = target;
+    s.camera.zNear = 0.1f;
+    s.camera.zFar = 100.0f;
+    s.ambient = {0.2f, 0.2f, 0.2f};
+    Light point;
+    point.type = Light::Type::Point;
+    point.position = {2.0f, 4.0f, 3.0f};
+    point.intensity = {1.0f, 1.0f, 1.0f};
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = {-1.0f, -1.0f, -1.0f};
+    sun.intensity = {0.4f, 0.4f, 0.4f};
+    s.lights = {point, sun};
+    return s;
+}
+
+// Adds an object whose mesh is given in code; returns its index.
+inline Geometry geometryOf(const Scene& scene, const std::vector<Mesh>& meshes) {
+    return buildGeometry(scene, meshes);
+}
+
+inline void addObject(Scene& s, Shading shading, glm::vec3 kd = {0.7f, 0.3f, 0.3f}) {
+    SceneObject o;
+    o.mesh = "generated";
+    o.shading = shading;
+    o.material.kd = kd;
+    o.material.ka = kd * 0.3f;
+    o.material.ks = glm::vec3(0.5f);
+    o.material.shininess = 32.0f;
+    s.objects.push_back(o);
+}
+
+// With VKSHADE_TEST_DUMP=DIR set, writes an image there for a person to look at.
+inline void dumpImage(const Image& image, const std::string& name) {
+    if (const char* dir = std::getenv("VKSHADE_TEST_DUMP"); dir && *dir) {
+        std::filesystem::create_directories(dir);
+        writeImage(image, std::filesystem::path(dir) / (name + ".png"));
+    }
+}
+
+} // namespace vkshade::test
