@@ -1,0 +1,318 @@
+// The CPU reference: shared/spec/scene-v1.md written out as plainly as possible.
+//
+// For each triangle in draw order: transform to clip space, clip against the near
+// and far planes, snap to the 1/256-pixel grid, test every pixel centre in the
+// bounding box with edge functions and the top-left rule, depth test, and call
+// the fragment function of the triangle's shading model. Everything is double
+// precision; only the view and projection matrices are shared with the GPU path.
+#include "reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace vkshade {
+namespace {
+
+using glm::dmat4;
+using glm::dvec3;
+using glm::dvec4;
+
+constexpr double kSubpixels = 256.0; // window coordinates snap to 1/256 pixel (8 fractional bits)
+// Snapped coordinates are clamped to +-2^60 (2^52 pixels, far beyond any image): the
+// conversion stays defined and the edge functions fit in 128 bits.
+constexpr double kSnapLimit = 0x1p60;
+
+// normalise(v), with normalise(0) = 0.
+dvec3 normalizeOrZero(dvec3 v) {
+    double length = glm::length(v);
+    return length > 0.0 ? v / length : dvec3(0.0);
+}
+
+// ---------------------------------------------------------------------------
+// Lighting (spec "Lighting"), per channel, at surface point p with unit normal n:
+//   I = ka Ia + sum_i f_i I_i (kd max(N.L_i, 0) + ks max(R_i.V, 0)^n [N.L_i > 0])
+// with R_i = 2 (N.L_i) N - L_i, and f_i = 1 / (c + l d + q d^2) for a point light.
+
+dvec3 lighting(const Scene& scene, const Material& m, dvec3 p, dvec3 n) {
+    dvec3 intensity = dvec3(m.ka) * dvec3(scene.ambient);
+    dvec3 v = normalizeOrZero(dvec3(scene.camera.eye) - p);
+    for (const Light& light : scene.lights) {
+        dvec3 l;
+        double f = 1.0;
+        if (light.type == Light::Type::Point) {
+            dvec3 toLight = dvec3(light.position) - p;
+            double d = glm::length(toLight);
+            l = normalizeOrZero(toLight);
+            f = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+        } else {
+            l = normalizeOrZero(-dvec3(light.direction));
+        }
+        double nl = glm::dot(n, l);
+        if (!(nl > 0.0)) continue; // a light behind the surface adds neither diffuse nor specular
+        dvec3 r = 2.0 * nl * n - l;
+        double specular = std::pow(std::max(glm::dot(r, v), 0.0), double(m.shininess)); // 0^0 = 1
+        intensity += f * dvec3(light.intensity) * (dvec3(m.kd) * nl + dvec3(m.ks) * specular);
+    }
+    return intensity;
+}
+
+// ---------------------------------------------------------------------------
+// One triangle as the rasterizer and the fragment functions see it.
+
+struct Triangle {
+    dvec4 clip[3];   // clip = P V (p, 1)
+    dvec3 world[3];  // world-space positions
+    dvec3 normal[3]; // world-space vertex normals (zero where undefined)
+    const DrawItem* item;
+};
+
+Triangle setupTriangle(const Geometry& geometry, glm::uvec4 t, const dmat4& viewProjection) {
+    Triangle tri{};
+    for (int i = 0; i < 3; ++i) {
+        std::size_t index = t[i];
+        tri.world[i] = dvec3(geometry.positions.at(index));
+        tri.normal[i] = index < geometry.normals.size() ? dvec3(geometry.normals[index]) : dvec3(0.0);
+        tri.clip[i] = viewProjection * dvec4(tri.world[i], 1.0);
+    }
+    tri.item = &geometry.items.at(t.w);
+    return tri;
+}
+
+// 2D homogeneous barycentrics at a point p = (X, Y, 1) of NDC: with M = [v0 v1 v2] the
+// matrix whose columns are the vertices' clip-space (x, y, w), not divided by w,
+//   q = M^-1 p,   perspective-correct  lambda_i = q_i / sum_j q_j,
+//                 screen-linear        mu_i = w_i q_i  (sums to 1: the window-space barycentrics).
+// No vertex is ever divided by its w, so this holds for vertices behind the eye too.
+struct Barycentrics {
+    dvec3 perspective; // lambda
+    dvec3 screen;      // mu
+};
+
+Barycentrics barycentrics(const Triangle& tri, double ndcX, double ndcY) {
+    dvec3 c0(tri.clip[0].x, tri.clip[0].y, tri.clip[0].w);
+    dvec3 c1(tri.clip[1].x, tri.clip[1].y, tri.clip[1].w);
+    dvec3 c2(tri.clip[2].x, tri.clip[2].y, tri.clip[2].w);
+    // The rows of M^-1 are the cross products of pairs of columns over det M.
+    dvec3 p(ndcX, ndcY, 1.0);
+    double det = glm::dot(c0, glm::cross(c1, c2));
+    dvec3 q = dvec3(glm::dot(glm::cross(c1, c2), p), glm::dot(glm::cross(c2, c0), p),
+                    glm::dot(glm::cross(c0, c1), p)) /
+              det;
+    return {q / (q[0] + q[1] + q[2]), dvec3(c0.z, c1.z, c2.z) * q};
+}
+
+// Depth z_ndc = sum lambda_i z_i / sum lambda_i w_i (affine in window space), clamped to [0, 1].
+double depthAt(const Triangle& tri, const Barycentrics& b) {
+    double z = 0.0, w = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        z += b.perspective[i] * tri.clip[i].z;
+        w += b.perspective[i] * tri.clip[i].w;
+    }
+    return std::clamp(z / w, 0.0, 1.0); // NaN stays NaN and fails every depth test
+}
+
+// ---------------------------------------------------------------------------
+// Clipping (Sutherland-Hodgman) in homogeneous clip space against the near plane z >= 0
+// and the far plane z <= w. A polygon vertex is a point of the original triangle, kept as
+// its clip-space barycentric weights lambda; its clip position is sum lambda_i v_i.
+
+using Polygon = std::vector<dvec3>;
+
+dvec4 clipPosition(const Triangle& tri, dvec3 lambda) {
+    return lambda[0] * tri.clip[0] + lambda[1] * tri.clip[1] + lambda[2] * tri.clip[2];
+}
+
+// Keeps the part of the polygon where dot(plane, clip) >= 0.
+Polygon clipAgainst(const Polygon& polygon, const Triangle& tri, dvec4 plane) {
+    Polygon out;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        dvec3 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+        double da = glm::dot(plane, clipPosition(tri, a));
+        double db = glm::dot(plane, clipPosition(tri, b));
+        if (da >= 0.0) out.push_back(a);
+        if ((da >= 0.0) != (db >= 0.0)) out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    return out;
+}
+
+Polygon clipTriangle(const Triangle& tri) {
+    Polygon polygon = {dvec3(1, 0, 0), dvec3(0, 1, 0), dvec3(0, 0, 1)};
+    polygon = clipAgainst(polygon, tri, dvec4(0, 0, 1, 0));  // near: z >= 0
+    polygon = clipAgainst(polygon, tri, dvec4(0, 0, -1, 1)); // far:  w - z >= 0
+    return polygon;
+}
+
+// ---------------------------------------------------------------------------
+// Rasterization. Window coordinates (y down, row 0 at the top) in fixed point, 8 fractional bits:
+// x = (ndc.x + 1) W / 2, y = (ndc.y + 1) H / 2, times 256, rounded half to even.
+// Pixel (x, y) has its centre at (256 x + 128, 256 y + 128).
+
+struct Fixed {
+    std::int64_t x, y;
+    bool operator==(const Fixed&) const = default;
+};
+
+// Edge functions of far-away vertices outgrow 64 bits; their products are exact in 128.
+using Wide = __int128;
+
+std::int64_t snap(double windowCoordinate) {
+    if (std::isnan(windowCoordinate)) return 0;
+    return std::int64_t(std::clamp(std::nearbyint(windowCoordinate * kSubpixels), -kSnapLimit, kSnapLimit));
+}
+
+Fixed snapToGrid(dvec4 clip, int width, int height) {
+    double x = (clip.x / clip.w + 1.0) * width / 2.0;
+    double y = (clip.y / clip.w + 1.0) * height / 2.0;
+    return {snap(x), snap(y)};
+}
+
+// E(p) for the edge a -> b: twice the signed area of (a, b, p); positive inside a
+// polygon of positive area.
+Wide edgeFunction(Fixed a, Fixed b, Fixed p) {
+    return Wide(b.x - a.x) * (p.y - a.y) - Wide(b.y - a.y) * (p.x - a.x);
+}
+
+// Top-left rule, for a polygon of positive area in y-down window coordinates: a "top"
+// edge is horizontal and runs right, a "left" edge runs up. Pixel centres exactly on a
+// top or left edge are covered; on a right or bottom edge they are not.
+bool isTopLeft(Fixed a, Fixed b) {
+    std::int64_t dx = b.x - a.x, dy = b.y - a.y;
+    return (dy == 0 && dx > 0) || dy < 0;
+}
+
+struct Pixel {
+    int x, y;
+};
+
+// The pixels whose centres the polygon covers. Front-facing (seen counter-clockwise,
+// which is negative area with y down) or not, the polygon is turned to positive area
+// before the edge tests; with Cull::Back, back faces cover nothing.
+std::vector<Pixel> coveredPixels(const Triangle& tri, const Polygon& polygon, int width, int height,
+                                 Cull cull) {
+    std::vector<Fixed> v;
+    for (dvec3 lambda : polygon) {
+        Fixed f = snapToGrid(clipPosition(tri, lambda), width, height);
+        if (v.empty() || f != v.back()) v.push_back(f); // a zero-length edge would cover nothing
+    }
+    while (v.size() > 1 && v.front() == v.back())
+        v.pop_back();
+    if (v.size() < 3) return {};
+
+    Wide twiceArea = 0; // sum of x_i y_{i+1} - x_{i+1} y_i
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        Fixed a = v[i], b = v[(i + 1) % v.size()];
+        twiceArea += Wide(a.x) * b.y - Wide(b.x) * a.y;
+    }
+    if (twiceArea == 0) return {};                       // degenerate: covers nothing
+    if (cull == Cull::Back && twiceArea > 0) return {};  // seen clockwise: a back face
+    if (twiceArea < 0) std::reverse(v.begin(), v.end()); // front face: turn to positive area
+
+    std::int64_t minX = v[0].x, maxX = v[0].x, minY = v[0].y, maxY = v[0].y;
+    for (Fixed f : v) {
+        minX = std::min(minX, f.x), maxX = std::max(maxX, f.x);
+        minY = std::min(minY, f.y), maxY = std::max(maxY, f.y);
+    }
+    // A bounding box one pixel generous, clamped to the image; the edge tests are exact.
+    auto first = [](std::int64_t lo, int size) {
+        return int(std::clamp(std::floor(lo / kSubpixels) - 1.0, 0.0, size - 1.0));
+    };
+    auto last = [](std::int64_t hi, int size) {
+        return int(std::clamp(std::ceil(hi / kSubpixels), 0.0, size - 1.0));
+    };
+
+    std::vector<Pixel> pixels;
+    for (int y = first(minY, height); y <= last(maxY, height); ++y) {
+        for (int x = first(minX, width); x <= last(maxX, width); ++x) {
+            Fixed centre{256 * std::int64_t(x) + 128, 256 * std::int64_t(y) + 128};
+            bool inside = true;
+            for (std::size_t i = 0; i < v.size() && inside; ++i) {
+                Fixed a = v[i], b = v[(i + 1) % v.size()];
+                Wide e = edgeFunction(a, b, centre);
+                inside = e > 0 || (e == 0 && isTopLeft(a, b));
+            }
+            if (inside) pixels.push_back({x, y});
+        }
+    }
+    return pixels;
+}
+
+// ---------------------------------------------------------------------------
+// Fragment functions, one per shading model (spec "Lighting" table). `b` holds the
+// interpolation weights the scene asks for: screen-linear mu or perspective-correct lambda.
+
+// constant: no lighting, I = kd.
+dvec3 constantFragment(const Triangle& tri) {
+    return dvec3(tri.item->material.kd);
+}
+
+// flat: the lighting once per facet, at its centroid with the facet normal; every pixel
+// of the facet gets that one value.
+dvec3 flatFragment(const Scene& scene, const Triangle& tri) {
+    dvec3 centroid = (tri.world[0] + tri.world[1] + tri.world[2]) / 3.0;
+    dvec3 n = normalizeOrZero(glm::cross(tri.world[1] - tri.world[0], tri.world[2] - tri.world[0]));
+    return lighting(scene, tri.item->material, centroid, n);
+}
+
+// gouraud: the lighting at each vertex with its vertex normal, then the intensities
+// interpolated: Ip = sum b_i I_i.
+dvec3 gouraudFragment(const Scene& scene, const Triangle& tri, dvec3 b) {
+    dvec3 intensity(0.0);
+    for (int i = 0; i < 3; ++i)
+        intensity += b[i] * lighting(scene, tri.item->material, tri.world[i], normalizeOrZero(tri.normal[i]));
+    return intensity;
+}
+
+// phong: the normal and the position interpolated, then the lighting per pixel with
+// N = normalise(sum b_i N_i) and P = sum b_i P_i.
+dvec3 phongFragment(const Scene& scene, const Triangle& tri, dvec3 b) {
+    dvec3 p = b[0] * tri.world[0] + b[1] * tri.world[1] + b[2] * tri.world[2];
+    dvec3 n = normalizeOrZero(b[0] * tri.normal[0] + b[1] * tri.normal[1] + b[2] * tri.normal[2]);
+    return lighting(scene, tri.item->material, p, n);
+}
+
+dvec3 fragment(const Scene& scene, const Triangle& tri, const Barycentrics& bary) {
+    dvec3 b = scene.interpolation == Interpolation::Screen ? bary.screen : bary.perspective;
+    switch (tri.item->shading) {
+    case Shading::Constant:
+        return constantFragment(tri);
+    case Shading::Flat:
+        return flatFragment(scene, tri);
+    case Shading::Gouraud:
+        return gouraudFragment(scene, tri, b);
+    case Shading::Phong:
+        return phongFragment(scene, tri, b);
+    }
+    return dvec3(0.0);
+}
+
+} // namespace
+
+Image renderReference(const Scene& scene, const Geometry& geometry) {
+    const int width = scene.width, height = scene.height;
+    Image image{width, height,
+                std::vector<glm::vec4>(std::size_t(width) * height, glm::vec4(scene.background, 1.0f))};
+    std::vector<double> depth(image.pixels.size(), 1.0); // a depth of exactly 1 is never drawn
+
+    const dmat4 viewProjection =
+        dmat4(projectionMatrix(scene.camera, width, height)) * dmat4(viewMatrix(scene.camera));
+
+    for (const glm::uvec4& t : geometry.triangles) {
+        Triangle tri = setupTriangle(geometry, t, viewProjection);
+        for (Pixel px : coveredPixels(tri, clipTriangle(tri), width, height, scene.cull)) {
+            // The pixel centre in NDC, where the original triangle's barycentrics are taken.
+            double ndcX = 2.0 * (px.x + 0.5) / width - 1.0;
+            double ndcY = 2.0 * (px.y + 0.5) / height - 1.0;
+            Barycentrics b = barycentrics(tri, ndcX, ndcY);
+            double z = depthAt(tri, b);
+            double& stored = depth[std::size_t(px.y) * width + px.x];
+            if (!(z < stored)) continue; // smaller wins; on a tie the earlier triangle stays
+            stored = z;
+            image.at(px.x, px.y) = glm::vec4(glm::vec3(fragment(scene, tri, b)), 1.0f);
+        }
+    }
+    return image;
+}
+
+} // namespace vkshade
