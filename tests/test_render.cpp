@@ -191,7 +191,9 @@ TEST(Sizes, MillionTrianglesIn1080pEveryModel) {
         std::size_t covered = countNonBackground(img, scene.background);
         EXPECT_GT(covered, 349000u) << toString(s);
         EXPECT_LT(covered, 358000u) << toString(s);
-        if (previous) EXPECT_NEAR(double(covered), double(previous), 2000.0) << toString(s);
+        if (previous) {
+            EXPECT_NEAR(double(covered), double(previous), 2000.0) << toString(s);
+        }
         previous = covered;
     }
 }

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Second command of the README (and all of CI): build the debug preset
+# (AddressSanitizer + UndefinedBehaviorSanitizer) and run the whole test suite
+# on the Vulkan device, with the validation layer on and lavapipe poisoning
+# fresh memory (set by each test's environment in tests/CMakeLists.txt).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash cmake/deps.sh
+cmake --preset debug
+cmake --build --preset debug
+ctest --preset debug --output-on-failure --timeout 900

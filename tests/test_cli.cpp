@@ -1,0 +1,153 @@
+// The command line end to end: exit codes (0 ok, 1 render failed, 2 bad
+// input), one-line messages that name the file and the problem, and no output
+// file whenever it fails.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+    int code = -1;
+    std::string out, err;
+};
+
+fs::path tempDir() {
+    fs::path d = fs::temp_directory_path() / ("vkshade-cli-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// Runs the CLI with arguments (shell-quoted by the caller) and an optional environment prefix.
+Run vkshade(const std::string& args, const std::string& env = "") {
+    const char* cli = std::getenv("VKSHADE_CLI");
+    EXPECT_NE(cli, nullptr) << "VKSHADE_CLI is not set (run through ctest)";
+    fs::path dir = tempDir();
+    std::string cmd = env + " '" + std::string(cli ? cli : "vkshade") + "' " + args + " > '" +
+                      (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
+    int status = std::system(cmd.c_str());
+    Run r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir / "stdout");
+    r.err = slurp(dir / "stderr");
+    return r;
+}
+
+fs::path source(const std::string& rel) {
+    const char* dir = std::getenv("VKSHADE_SOURCE_DIR");
+    return fs::path(dir ? dir : ".") / rel;
+}
+
+fs::path writeScene(const std::string& name, const std::string& json) {
+    fs::path p = tempDir() / name;
+    std::ofstream(p) << json;
+    return p;
+}
+
+std::string triangleScene(const std::string& extra = "") {
+    return R"({ "image": { "width": 64, "height": 48 }, "camera": { "eye": [0, 0, 3], "target": [0, 0, 0] },)" +
+           extra + R"( "objects": [ { "mesh": ")" + source("tests/data/triangle.obj").string() + R"(" } ] })";
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, HelpTellsTheCommands) {
+    Run r = vkshade("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("render"), std::string::npos);
+    Run rr = vkshade("render --help");
+    EXPECT_EQ(rr.code, 0);
+    for (const char* option : {"--shading", "--size", "--interpolation", "--backend", "--device", "--verbose"})
+        EXPECT_NE(rr.out.find(option), std::string::npos) << option;
+}
+
+TEST(Cli, RendersAPngOfTheRequestedSize) {
+    fs::path out = tempDir() / "ok.png";
+    fs::remove(out);
+    Run r = vkshade("render '" + writeScene("ok.json", triangleScene()).string() + "' -o '" + out.string() +
+                    "' --size 80x60 --shading gouraud");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::string png = slurp(out);
+    ASSERT_GT(png.size(), 24u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    auto be32 = [&](std::size_t at) {
+        return (unsigned(std::uint8_t(png[at])) << 24) | (unsigned(std::uint8_t(png[at + 1])) << 16) |
+               (unsigned(std::uint8_t(png[at + 2])) << 8) | unsigned(std::uint8_t(png[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 80u); // IHDR width
+    EXPECT_EQ(be32(20), 60u); // IHDR height
+}
+
+TEST(Cli, SameSceneTwiceGivesIdenticalFiles) {
+    fs::path a = tempDir() / "a.png", b = tempDir() / "b.png";
+    std::string scene = source("scenes/default.json").string();
+    ASSERT_EQ(vkshade("render '" + scene + "' --size 200x150 -o '" + a.string() + "'").code, 0);
+    ASSERT_EQ(vkshade("render '" + scene + "' --size 200x150 -o '" + b.string() + "'").code, 0);
+    EXPECT_EQ(slurp(a), slurp(b));
+}
+
+struct BadInput {
+    const char* name;
+    std::string scene;  // JSON, or "" to use a missing file
+    std::string args;   // extra arguments
+    std::string expect; // must appear in the message
+    std::string ext = ".png";
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithOneLineAndNoFile) {
+    const BadInput& c = GetParam();
+    fs::path out = tempDir() / (std::string(c.name) + c.ext);
+    fs::remove(out);
+    std::string scene = c.scene.empty() ? (tempDir() / "missing.json").string()
+                                        : writeScene(std::string(c.name) + ".json", c.scene).string();
+    Run r = vkshade("render '" + scene + "' -o '" + out.string() + "' " + c.args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(BadInput{"missing_scene", "", "", "missing.json"},
+                      BadInput{"malformed", "{ \"image\": ", "", "malformed.json"},
+                      BadInput{"unknown_key", triangleScene(R"("colour": 1,)"), "", "colour"},
+                      BadInput{"wrong_type", triangleScene(R"("shading": 3,)"), "", "/shading"},
+                      BadInput{"missing_mesh",
+                               R"({ "image": { "width": 8, "height": 8 }, "camera": { "eye": [0, 0, 3], "target": [0, 0, 0] }, "objects": [ { "mesh": "nowhere.obj" } ] })",
+                               "", "nowhere.obj"},
+                      BadInput{"bad_size", triangleScene(), "--size 0x10", "--size"},
+                      BadInput{"bad_shading", triangleScene(), "--shading glossy", "glossy"},
+                      BadInput{"bad_format", triangleScene(), "", "xyz", ".xyz"},
+                      BadInput{"huge_image", triangleScene(), "--size 100000x100000", "limit"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Cli, MissingDeviceExitsOneAndNamesIt) {
+    fs::path out = tempDir() / "nodevice.png";
+    fs::remove(out);
+    Run r = vkshade("render '" + writeScene("nd.json", triangleScene()).string() + "' -o '" + out.string() + "'",
+                    "VKSHADE_DEVICE=no-such-gpu");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("no-such-gpu"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+} // namespace
