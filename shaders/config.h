@@ -29,7 +29,10 @@ VKSHADE_CONST(int, kMaxPolygon, 9);
 // whose bounding box holds at most kSmallTrianglePixels pixels are rasterized
 // by their setup invocation directly.
 VKSHADE_CONST(uint, kTileSize, 16u);
-VKSHADE_CONST(uint, kSmallTrianglePixels, 0u);
+VKSHADE_CONST(uint, kSmallTrianglePixels, 256u);
+
+// Triangles one setup invocation handles in turn (amortises its fixed cost).
+VKSHADE_CONST(uint, kSetupBatch, 16u);
 
 // Workgroup sizes (specialization constants 0 and 1 of every pass).
 VKSHADE_CONST(uint, kGroupSize1D, 64u);

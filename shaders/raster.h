@@ -74,11 +74,14 @@ bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
         if (k < 6 && (d0 < 0.0 || d1 < 0.0 || d2 < 0.0)) outside |= 1u << k;
         if (!(d0 == d0 && d1 == d1 && d2 == d2)) return false; // NaN
     }
-    for (int k = 0; k < 6; ++k)
-        if ((outside & (1u << k)) != 0u) {
-            clipAgainst(p, k);
-            if (p.n < 3) return false;
-        }
+    // Only the planes the triangle crosses, as a loop: lavapipe runs both sides
+    // of a branch under a lane mask, but leaves a loop once no lane iterates.
+    while (outside != 0u) {
+        int k = findLSB(outside);
+        outside &= outside - 1u;
+        clipAgainst(p, k);
+        if (p.n < 3) return false;
+    }
     return true;
 }
 

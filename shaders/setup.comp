@@ -1,6 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Setup pass, one invocation per triangle: clip, cull, snap and bound it;
+// Setup pass, kSetupBatch triangles per invocation: clip, cull, snap and bound it;
 // evaluate flat shading once at the facet's centroid; rasterize a small
 // triangle right here, or cut a large one's bounds into 16x16 tiles and append
 // one work item per tile for the raster pass.
@@ -10,10 +10,7 @@
 
 layout(local_size_x_id = 0) in;
 
-void main() {
-    uint t = linearIndex();
-    if (t >= push.count) return;
-    t += push.first;
+void setupOne(uint t) {
     uvec4 tri = triangles[t];
     Setup s;
     if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
@@ -39,4 +36,11 @@ void main() {
         uvec2 tile = tile0 + uvec2(k % across, k / across);
         work[base + k] = uvec2(t, tile.x | (tile.y << 16));
     }
+}
+
+// Several triangles per invocation: lavapipe pays a fixed cost per invocation
+// (it initialises the polygon arrays), so it is spread over kSetupBatch triangles.
+void main() {
+    uint first = linearIndex() * kSetupBatch;
+    for (uint k = 0u; k < kSetupBatch && first + k < push.count; ++k) setupOne(push.first + first + k);
 }

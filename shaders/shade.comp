@@ -6,7 +6,6 @@
 // polygon edges the scanline crosses (I4, I5) and then along the scanline (Ip).
 #include "bindings.h"
 #include "lighting.h"
-#include "raster.h"
 #include "interpolation.h"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -25,54 +24,89 @@ Varying cornerValue(uint vertex, uint shading) {
     return v;
 }
 
-// Interpolated value at the pixel centre by edge-then-scanline interpolation
-// over the clipped polygon. A clipped vertex takes its value from the linear
-// function the mode defines: screen-linear barycentrics mu_i = lambda_i w_i / w
-// (the unclipped triangle's 2D homogeneous barycentrics), or for perspective
-// mode the clip-space lambda with V/w and 1/w carried instead of V.
+// A corner of the triangle in window space with the value it carries.
+struct Corner {
+    vec2 win;
+    Varying v;
+};
+
+// The scanline ys against the edge c1 -> c2: where it crosses, the edge value
+// (I4 or I5) and x; keeps the leftmost (x4, v4) and rightmost (x5, v5) crossing.
+void crossEdge(Corner c1, Corner c2, float ys, inout float x4, inout Varying v4, inout float x5, inout Varying v5) {
+    float y1 = c1.win.y, y2 = c2.win.y;
+    if (y1 == y2 || ys < min(y1, y2) || ys > max(y1, y2)) return;
+    float t = edgeFraction(y1, y2, ys);
+    float x = c1.win.x + (c2.win.x - c1.win.x) * t;
+    Varying v = edgeInterpolate(c1.v, c2.v, t);
+    if (x < x4) { x4 = x; v4 = v; }
+    if (x > x5) { x5 = x; v5 = v; }
+}
+
+Corner corner(vec4 c, Varying a, bool perspective) {
+    Corner k;
+    k.win = (c.xy / c.w + 1.0) * 0.5 * frame.viewport.xy;
+    k.v = a;
+    if (perspective) { // carry V/w and 1/w
+        k.v.a /= c.w;
+        k.v.b /= c.w;
+        k.v.w = 1.0 / c.w;
+    }
+    return k;
+}
+
+// The same values from the 2D homogeneous barycentrics of the unclipped
+// triangle (the spec's definition, valid with vertices behind the eye):
+// q = M^-1 (X, Y, 1) with M's columns the clip-space (x, y, w); screen-linear
+// weights mu_i = w_i q_i, perspective-correct lambda_i = q_i / sum q. Each
+// column is scaled by its largest component first (huge coordinates).
+Varying homogeneousInterpolate(vec4 c0, vec4 c1, vec4 c2, Varying A0, Varying A1, Varying A2, ivec2 pixel,
+                               bool perspective) {
+    vec3 s = vec3(max(max(abs(c0.x), abs(c0.y)), abs(c0.w)), max(max(abs(c1.x), abs(c1.y)), abs(c1.w)),
+                  max(max(abs(c2.x), abs(c2.y)), abs(c2.w)));
+    s = max(s, vec3(1e-30));
+    mat3 M = mat3(c0.xyw / s.x, c1.xyw / s.y, c2.xyw / s.z);
+    vec2 ndc = (vec2(pixel) + 0.5) / frame.viewport.xy * 2.0 - 1.0;
+    vec3 q = inverse(M) * vec3(ndc, 1.0);
+    vec3 l = perspective ? q / (s / max(max(s.x, s.y), s.z)) : vec3(M[0].z, M[1].z, M[2].z) * q;
+    l /= l.x + l.y + l.z;
+    Varying r;
+    r.a = l.x * A0.a + l.y * A1.a + l.z * A2.a;
+    r.b = l.x * A0.b + l.y * A1.b + l.z * A2.b;
+    r.w = 1.0;
+    return r;
+}
+
+// Interpolated value at the pixel centre. The lecture's form: the scanline
+// through the centre crosses two edges of the triangle, giving I4 and I5, and
+// Ip follows along the scanline between them; perspective mode carries V/w and
+// 1/w. The linear function is the same over the whole triangle, so clipping
+// does not change it. A triangle with a vertex at or behind the eye has no
+// window-space corners: it uses the equivalent homogeneous form.
+// (No local arrays here: lavapipe initialises every local array of a shader
+// for each invocation.)
 Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
     vec4 c0 = vertexOut[tri.x].clip, c1 = vertexOut[tri.y].clip, c2 = vertexOut[tri.z].clip;
     Varying A0 = cornerValue(tri.x, shading), A1 = cornerValue(tri.y, shading), A2 = cornerValue(tri.z, shading);
-    vec3 cornerW = vec3(c0.w, c1.w, c2.w);
     bool perspective = frame.options.x == kInterpolationPerspective;
-
-    Polygon p;
-    clipTriangle(c0, c1, c2, p);
-    vec2 win[kMaxPolygon];
-    Varying val[kMaxPolygon];
-    for (int k = 0; k < p.n; ++k) {
-        win[k] = vec2(snapWindow(p.clip[k])) / float(kSubpixelOne);
-        vec3 l = perspective ? p.bary[k] / p.clip[k].w : p.bary[k] * cornerW / p.clip[k].w;
-        val[k].a = l.x * A0.a + l.y * A1.a + l.z * A2.a;
-        val[k].b = l.x * A0.b + l.y * A1.b + l.z * A2.b;
-        val[k].w = perspective ? 1.0 / p.clip[k].w : 1.0;
-    }
-
     float ys = float(pixel.y) + 0.5, xp = float(pixel.x) + 0.5;
-    float x4 = 1e30, x5 = -1e30;
-    Varying v4 = val[0], v5 = val[0];
-    for (int k = 0; k < p.n; ++k) {
-        int j = k + 1 == p.n ? 0 : k + 1;
-        float y1 = win[k].y, y2 = win[j].y;
-        if (y1 == y2 || ys < min(y1, y2) || ys > max(y1, y2)) continue;
-        float t = edgeFraction(y1, y2, ys);
-        float x = win[k].x + (win[j].x - win[k].x) * t;
-        Varying v = edgeInterpolate(val[k], val[j], t);
-        if (x < x4) { x4 = x; v4 = v; }
-        if (x > x5) { x5 = x; v5 = v; }
+    float x4 = 3.0e38, x5 = -3.0e38;
+    Varying v4 = A0, v5 = A0;
+    bool inFront = c0.w > 0.0 && c1.w > 0.0 && c2.w > 0.0;
+    if (inFront) {
+        Corner k0 = corner(c0, A0, perspective), k1 = corner(c1, A1, perspective), k2 = corner(c2, A2, perspective);
+        crossEdge(k0, k1, ys, x4, v4, x5, v5);
+        crossEdge(k1, k2, ys, x4, v4, x5, v5);
+        crossEdge(k2, k0, ys, x4, v4, x5, v5);
     }
-    if (x4 > x5) { // the scanline passes a vertex only by rounding: take the nearest vertex
-        int nearest = 0;
-        for (int k = 1; k < p.n; ++k)
-            if (abs(win[k].y - ys) < abs(win[nearest].y - ys)) nearest = k;
-        x4 = x5 = win[nearest].x;
-        v4 = v5 = val[nearest];
-    }
-    Varying r = scanlineInterpolate(v4, x4, v5, x5, clamp(xp, x4, x5));
+    Varying r = scanlineInterpolate(v4, x4, v5, x5, xp);
     if (perspective) {
         r.a /= r.w;
         r.b /= r.w;
     }
+    // A loop, not a branch, so that lavapipe skips it when no lane needs it.
+    uint homogeneous = !inFront || x4 > x5 ? 1u : 0u;
+    for (uint once = 0u; once < homogeneous; ++once)
+        r = homogeneousInterpolate(c0, c1, c2, A0, A1, A2, pixel, perspective);
     return r;
 }
 
@@ -91,7 +125,11 @@ void main() {
             color = m.kd.xyz;
         } else if (shading == kShadingFlat) {
             color = faceColor[t].xyz;
-        } else {
+        }
+        // Interpolation and per-pixel lighting as a loop that runs once or not
+        // at all: lavapipe skips a loop no lane enters, not an untaken branch.
+        uint interpolated = shading == kShadingGouraud || shading == kShadingPhong ? 1u : 0u;
+        for (uint once = 0u; once < interpolated; ++once) {
             Varying v = interpolatePixel(tri, shading, pixel);
             color = shading == kShadingGouraud ? v.a : lightingModel(v.b, safeNormalize(v.a), m);
         }
