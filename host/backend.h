@@ -36,7 +36,12 @@ void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t b
 struct BackendImpl {
     virtual ~BackendImpl() = default;
     virtual void upload(const Geometry& geometry) = 0;
+    // Renders a frame and reads it back into out.
     virtual void render(const FrameParams& frame, Image& out, FrameStats& stats) = 0;
+    // Renders a frame and waits for it; the result stays on the device as
+    // width * height vec4 of linear colour in the returned buffer (valid until
+    // the next call), usable as a transfer source.
+    virtual const vk::Buffer& renderToDevice(const FrameParams& frame, FrameStats& stats);
 };
 
 std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx);

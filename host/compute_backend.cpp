@@ -101,6 +101,14 @@ public:
     }
 
     void render(const FrameParams& f, Image& out, FrameStats& stats) override {
+        const vk::Buffer& color = renderToDevice(f, stats);
+        out.width = f.width;
+        out.height = f.height;
+        out.pixels.resize(std::size_t(f.width) * f.height);
+        vk::readBuffer(ctx_, pool_, color, out.pixels.data(), out.pixels.size() * sizeof(glm::vec4));
+    }
+
+    const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
         resizeFrame(f.width, f.height);
         setLights(f);
@@ -108,6 +116,7 @@ public:
         FrameGpu frame = makeFrameGpu(f, geometry_.vertexCount, geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
+        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_;
 
         // The work list must hold every (triangle, tile) item of the frame:
         // when a frame overflows it, grow it to the count and render again.
@@ -115,6 +124,7 @@ public:
         for (stats.attempts = 1;; ++stats.attempts) {
             frame.counts.w = std::uint32_t(workCapacity_);
             vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
+            stats.uploadedBytes += sizeof frame;
             if (descriptorsDirty_) writeDescriptors();
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd); });
             vk::readBuffer(ctx_, pool_, counters_, &counters, sizeof counters);
@@ -125,22 +135,17 @@ public:
             growWork(counters.workCount);
         }
 
-        out.width = f.width;
-        out.height = f.height;
-        out.pixels.resize(std::size_t(f.width) * f.height);
-        vk::readBuffer(ctx_, pool_, color_, out.pixels.data(), out.pixels.size() * sizeof(glm::vec4));
-
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_)) stats.passes.push_back({p.name, p.ms});
         stats.workItems = counters.workCount;
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = vertexOut_.size + faceColor_.size + visibility_.size + work_.size + color_.size +
                                   counters_.size + frame_.size + items_.size + lights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
+        return color_;
     }
 
 private:
     void record(VkCommandBuffer cmd) {
-        const std::uint32_t pixels = width_ * height_;
         vk::timerBegin(timer_, cmd);
         // Empty visibility is all ones: depth bits 0xffffffff exceed every depth in [0, 1).
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
@@ -150,19 +155,20 @@ private:
         vk::timerMark(timer_, cmd, "clear");
 
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.set, 0, nullptr);
-        auto run1D = [&](const vk::Program& p, std::uint32_t count, std::uint32_t first) {
-            vk::Groups1D groups = vk::groups1D(ctx_, p, count);
+        // count elements, handled by `invocations` invocations.
+        auto run1D = [&](const vk::Program& p, std::uint32_t count, std::uint32_t first, std::uint64_t invocations) {
+            vk::Groups1D groups = vk::groups1D(ctx_, p, invocations);
             Push push = {count, first, groups.stride};
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
             vk::dispatch1D(cmd, groups);
         };
 
-        run1D(vertex_, geometry_.vertexCount, 0);
+        run1D(vertex_, geometry_.vertexCount, 0, geometry_.vertexCount);
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "vertex");
 
-        run1D(setup_, geometry_.triangleCount, 0);
+        run1D(setup_, geometry_.triangleCount, 0, (std::uint64_t(geometry_.triangleCount) + kSetupBatch - 1) / kSetupBatch);
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "setup");
 
@@ -184,7 +190,6 @@ private:
 
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_.pipeline);
         vk::dispatch2D(cmd, shade_, width_, height_);
-        (void)pixels;
         vk::timerMark(timer_, cmd, "shade");
 
         // Results are read by copies (staging) or by the host (mapped memory).
@@ -231,6 +236,7 @@ private:
             descriptorsDirty_ = true;
         }
         vk::uploadBuffer(ctx_, pool_, lights_, lights.data(), bytes);
+        lightBytes_ = bytes;
     }
 
     void writeDescriptors() {
@@ -260,15 +266,12 @@ private:
     vk::Buffer frame_, counters_, items_, lights_, vertexOut_, faceColor_, visibility_, work_, color_;
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t workCapacity_ = 0;
+    std::size_t lightBytes_ = 0;
     bool descriptorsDirty_ = true;
 };
 
 } // namespace
 
 std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx) { return std::make_unique<ComputeBackend>(ctx); }
-
-std::unique_ptr<BackendImpl> createRasterBackend(vk::Context&) {
-    throw std::runtime_error("the raster backend is not built yet");
-}
 
 } // namespace vkshade

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench.h"
 #include "geometry.h"
 #include "image.h"
 #include "renderer.h"
@@ -89,6 +90,23 @@ int main(int argc, char** argv) {
     render->add_option("--device", r.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
     render->add_flag("-v,--verbose", r.verbose, "Print the device, pass timings and memory use");
 
+    BenchArgs b;
+    CLI::App* bench = app.add_subcommand("bench", "Time both backends over triangle counts, image sizes and "
+                                                  "shading models (table on stdout, progress on stderr)");
+    bench->add_option("--triangles", b.triangles, "Generated triangle counts, e.g. 1K,16K,1M (K = 1024, M = 1048576; "
+                                                  "default 1K,16K,256K,1M,4M)");
+    bench->add_option("--mesh", b.mesh, "Generated mesh: sphere (default) or torus");
+    bench->add_option("--scene", b.scene, "Benchmark a scene file's geometry, camera and lights instead");
+    bench->add_option("--size", b.sizes, "Image sizes, e.g. 512x512,1920x1080 (default 512x512,1920x1080,3840x2160)");
+    bench->add_option("--shading", b.shading, "Shading models (default constant,flat,gouraud,phong)");
+    bench->add_option("--backend", b.backends, "Backends (default compute,raster)");
+    bench->add_option("--frames", b.frames, "Timed frames per point (default 10)");
+    bench->add_option("--warmup", b.warmup, "Untimed frames per point before them (default 3)");
+    bench->add_option("--device", b.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
+    bench->add_option("--json", b.json, "Write one JSON record per point to FILE (JSON Lines)");
+    bench->add_option("--plot", b.plot, "Draw frame time against triangles and against pixels to FILE.png (gnuplot)");
+    bench->add_flag("--quick", b.quick, "Small sweep: 1K,16K triangles, 512x512, 2 warm-up + 5 timed frames");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -98,6 +116,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*render) return renderCommand(r);
+        if (*bench) return benchCommand(b, std::cout, std::cerr);
     } catch (const InputError& e) {
         std::cerr << "vkshade: " << e.what() << "\n";
         return 2;

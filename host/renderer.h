@@ -1,16 +1,38 @@
 // The renderer API: a scene's geometry is uploaded once, then any number of
 // frames are rendered with their own camera, lights, materials and shading.
-// Errors are exceptions (InputError for bad input, RenderError and
-// std::runtime_error otherwise); the renderer never prints or exits.
+//
+// Errors are exceptions: InputError for bad input (an impossible frame),
+// RenderError for everything the device or driver refuses (its message names
+// the Vulkan call and result), std::invalid_argument / std::logic_error for
+// misuse of the API. The renderer never prints, aborts or exits.
+//
+// Ownership and lifetime: a Renderer owns every Vulkan object it creates and
+// destroys them in its destructor (after waiting for its work). Handles an
+// application lends (ExternalDevice, the VkBuffer/VkImage/semaphores/fence of
+// renderToBuffer and renderToImage) are never destroyed by vkshade; the
+// ExternalDevice handles must outlive the Renderer, a target and its sync
+// objects must stay alive until the frame's fence or semaphore has signalled.
+//
+// Threads: a Renderer is used by one thread at a time (calls are not
+// internally synchronised). Different Renderers may run on different threads
+// when they do not share a VkQueue. While a call runs, vkshade submits to its
+// queue: an application sharing that queue must not submit to it concurrently
+// (vkQueueSubmit's external synchronisation rule).
+//
+// Device loss: a call that meets VK_ERROR_DEVICE_LOST throws RenderError
+// saying so; the Renderer is then unusable except for destruction, which
+// releases what it owns. No output is written by a failed call.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
 
 #include "error.h"
 #include "geometry.h"
@@ -27,8 +49,21 @@ enum class Backend {
 const char* toString(Backend b);
 std::optional<Backend> parseBackend(std::string_view s);
 
+// An application's Vulkan device for vkshade to render on (borrowed, never
+// destroyed). The device must be Vulkan 1.2 with the features shaderInt64 and
+// shaderBufferInt64Atomics enabled, and queueFamily must support compute (and
+// graphics for Backend::Raster).
+struct ExternalDevice {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    std::uint32_t queueFamily = 0;
+    std::uint32_t queueIndex = 0;
+};
+
 struct RendererOptions {
     Backend backend = Backend::Compute;
+    std::optional<ExternalDevice> external; // render on the application's device instead of creating one
     std::string device;        // index or name substring; "" picks one (VKSHADE_DEVICE overrides)
     bool validation = false;   // Khronos validation layer (VKSHADE_VALIDATION=1 forces it)
     bool forceStaging = false; // never map device memory (VKSHADE_FORCE_STAGING=1 forces it)
@@ -64,6 +99,17 @@ struct FrameStats {
     std::size_t intermediateBytes = 0; // of which per-frame intermediate buffers
     std::size_t workItems = 0;         // compute: (triangle, tile) items of the last frame
     int attempts = 1;                  // compute: frames rendered to fit the work list
+    std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
+};
+
+// Synchronisation handed over for renderToBuffer / renderToImage. The write
+// into the target waits for `wait` (at the matching `waitStages`); `signal`
+// and `fence` signal when the target holds the frame.
+struct FrameSync {
+    std::vector<VkSemaphore> wait;
+    std::vector<VkPipelineStageFlags> waitStages; // one per wait semaphore
+    std::vector<VkSemaphore> signal;
+    VkFence fence = VK_NULL_HANDLE;
 };
 
 class Renderer {
@@ -82,6 +128,21 @@ public:
     // Renders one frame of the uploaded geometry. Throws InputError when the
     // frame is impossible (size beyond the device's limits or memory budget).
     Image render(const FrameParams& frame);
+
+    // Renders one frame into the application's buffer: width * height pixels
+    // of linear RGBA float32 (16 bytes each, row 0 first) from byte `offset`.
+    // dst needs VK_BUFFER_USAGE_TRANSFER_DST_BIT. Returns once the copy into
+    // dst is submitted; wait on sync.fence or sync.signal before using dst.
+    void renderToBuffer(const FrameParams& frame, VkBuffer dst, VkDeviceSize offset, const FrameSync& sync);
+
+    // Renders one frame into the application's image (2D, VK_FORMAT_R32G32B32A32_SFLOAT,
+    // at least width x height, VK_IMAGE_USAGE_TRANSFER_DST_BIT, one mip level and
+    // layer), moving it from oldLayout to newLayout. Same synchronisation as renderToBuffer.
+    void renderToImage(const FrameParams& frame, VkImage dst, VkImageLayout oldLayout, VkImageLayout newLayout,
+                       const FrameSync& sync);
+
+    // Bytes of geometry uploaded over the Renderer's life (upload() only).
+    std::size_t geometryBytesUploaded() const;
 
     // Statistics of the last render().
     const FrameStats& stats() const;

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliRun {
     int code = -1;
     std::string out, err;
 };
@@ -35,14 +35,14 @@ std::string slurp(const fs::path& p) {
 }
 
 // Runs the CLI with arguments (shell-quoted by the caller) and an optional environment prefix.
-Run vkshade(const std::string& args, const std::string& env = "") {
+CliRun vkshade(const std::string& args, const std::string& env = "") {
     const char* cli = std::getenv("VKSHADE_CLI");
     EXPECT_NE(cli, nullptr) << "VKSHADE_CLI is not set (run through ctest)";
     fs::path dir = tempDir();
     std::string cmd = env + " '" + std::string(cli ? cli : "vkshade") + "' " + args + " > '" +
                       (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
     int status = std::system(cmd.c_str());
-    Run r;
+    CliRun r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = slurp(dir / "stdout");
     r.err = slurp(dir / "stderr");
@@ -68,10 +68,10 @@ std::string triangleScene(const std::string& extra = "") {
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(Cli, HelpTellsTheCommands) {
-    Run r = vkshade("--help");
+    CliRun r = vkshade("--help");
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("render"), std::string::npos);
-    Run rr = vkshade("render --help");
+    CliRun rr = vkshade("render --help");
     EXPECT_EQ(rr.code, 0);
     for (const char* option : {"--shading", "--size", "--interpolation", "--backend", "--device", "--verbose"})
         EXPECT_NE(rr.out.find(option), std::string::npos) << option;
@@ -80,7 +80,7 @@ TEST(Cli, HelpTellsTheCommands) {
 TEST(Cli, RendersAPngOfTheRequestedSize) {
     fs::path out = tempDir() / "ok.png";
     fs::remove(out);
-    Run r = vkshade("render '" + writeScene("ok.json", triangleScene()).string() + "' -o '" + out.string() +
+    CliRun r = vkshade("render '" + writeScene("ok.json", triangleScene()).string() + "' -o '" + out.string() +
                     "' --size 80x60 --shading gouraud");
     ASSERT_EQ(r.code, 0) << r.err;
     std::string png = slurp(out);
@@ -118,7 +118,7 @@ TEST_P(CliBadInput, ExitsTwoWithOneLineAndNoFile) {
     fs::remove(out);
     std::string scene = c.scene.empty() ? (tempDir() / "missing.json").string()
                                         : writeScene(std::string(c.name) + ".json", c.scene).string();
-    Run r = vkshade("render '" + scene + "' -o '" + out.string() + "' " + c.args);
+    CliRun r = vkshade("render '" + scene + "' -o '" + out.string() + "' " + c.args);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
@@ -143,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Cli, MissingDeviceExitsOneAndNamesIt) {
     fs::path out = tempDir() / "nodevice.png";
     fs::remove(out);
-    Run r = vkshade("render '" + writeScene("nd.json", triangleScene()).string() + "' -o '" + out.string() + "'",
+    CliRun r = vkshade("render '" + writeScene("nd.json", triangleScene()).string() + "' -o '" + out.string() + "'",
                     "VKSHADE_DEVICE=no-such-gpu");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("no-such-gpu"), std::string::npos) << r.err;

@@ -1,0 +1,651 @@
+#include "bench.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "error.h"
+#include "geometry.h"
+#include "procedural.h"
+
+#ifndef VKSHADE_COMMIT
+#define VKSHADE_COMMIT "unknown"
+#endif
+
+namespace vkshade {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr std::size_t kKilo = 1024;
+constexpr std::size_t kMega = 1024 * 1024;
+constexpr std::size_t kMinTriangles = 8;          // the smallest generated sphere
+constexpr std::size_t kMaxTriangles = 64 * kMega; // generated meshes stay within a few GiB
+constexpr int kMaxSize = 65536;                   // as the scene format's limit
+constexpr int kMaxFrames = 100000;
+// The generated mesh's bounding sphere spans this fraction of the narrower field of view.
+constexpr float kFill = 0.85f;
+
+std::vector<std::string> splitList(std::string_view s, char separator = ',') {
+    std::vector<std::string> items;
+    std::size_t start = 0;
+    for (;;) {
+        std::size_t comma = s.find(separator, start);
+        items.emplace_back(s.substr(start, comma == std::string_view::npos ? s.npos : comma - start));
+        if (comma == std::string_view::npos) break;
+        start = comma + 1;
+    }
+    return items;
+}
+
+// Parses each comma-separated item of `value` (or of `fallback` when it is
+// empty) with parse; drops repeats, keeps the first order.
+template <typename T, typename F>
+std::vector<T> parseList(const char* option, const std::string& value, const char* fallback, F parse) {
+    std::vector<T> out;
+    for (const std::string& item : splitList(value.empty() ? fallback : value)) {
+        if (item.empty()) throw InputError(std::string(option) + ": empty item in '" + value + "'");
+        T v = parse(item);
+        if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+    }
+    return out;
+}
+
+int parseCount(const char* option, const std::string& s, int fallback, int min) {
+    if (s.empty()) return fallback;
+    char* end = nullptr;
+    long v = std::strtol(s.c_str(), &end, 10);
+    if (end == s.c_str() || *end || v < min || v > kMaxFrames)
+        throw InputError(std::string(option) + ": expected an integer from " + std::to_string(min) + " to " +
+                         std::to_string(kMaxFrames) + ", got '" + s + "'");
+    return int(v);
+}
+
+BenchSize parseBenchSize(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
+        h <= 0 || w > kMaxSize || h > kMaxSize)
+        throw InputError("--size: expected WIDTHxHEIGHT with integers from 1 to " + std::to_string(kMaxSize) +
+                         ", got '" + s + "'");
+    return {w, h};
+}
+
+// The folder `file` would be written in must exist and be writable.
+void checkOutput(const char* option, const fs::path& file) {
+    fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw InputError(std::string(option) + ": no folder " + dir.string());
+    if (::access(dir.c_str(), W_OK) != 0)
+        throw InputError(std::string(option) + ": cannot write in " + dir.string());
+}
+
+std::string findOnPath(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    for (const std::string& dir : splitList(path ? path : "", ':')) {
+        fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+        if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    }
+    return {};
+}
+
+std::string format(const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return buf;
+}
+
+// "name.ext" -> "name.tmp-<pid>.ext" in the same folder, so rename is atomic.
+fs::path temporaryPath(const fs::path& file) {
+    fs::path tmp = file;
+    tmp.replace_filename(file.stem().string() + ".tmp-" + std::to_string(::getpid()) +
+                         file.extension().string());
+    return tmp;
+}
+
+void commit(const fs::path& tmp, const fs::path& file) {
+    std::error_code ec;
+    fs::rename(tmp, file, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw RenderError("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+    }
+}
+
+void writeFileAtomically(const fs::path& file, const std::string& text) {
+    const fs::path tmp = temporaryPath(file);
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.close();
+        if (!out) {
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            throw RenderError("cannot write " + tmp.string());
+        }
+    }
+    commit(tmp, file);
+}
+
+BenchFigure figureOf(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    return {median, v.front(), v.back()};
+}
+
+// ---- the generated scene -------------------------------------------------
+
+// A generated mesh at the origin, seen from above and to the right so that a
+// torus shows its hole, framed so that its bounding sphere (radius r) spans
+// kFill of the narrower field of view; one point light, one directional light.
+Scene generatedScene(float r, BenchSize size) {
+    Scene s;
+    s.file = "bench";
+    s.width = size.width;
+    s.height = size.height;
+    s.background = {0.05f, 0.05f, 0.08f};
+    s.camera.fovY = 45.0f;
+    const float halfY = glm::radians(s.camera.fovY) * 0.5f;
+    const float halfX = std::atan(std::tan(halfY) * float(size.width) / float(size.height));
+    const float distance = r / std::sin(kFill * std::min(halfX, halfY));
+    s.camera.eye = glm::normalize(glm::vec3(0.35f, 0.6f, 1.0f)) * distance;
+    s.camera.target = glm::vec3(0.0f);
+    s.camera.zNear = std::max(0.01f, 0.5f * (distance - r));
+    s.camera.zFar = distance + 2.0f * r;
+    s.ambient = glm::vec3(0.2f);
+    Light point;
+    point.type = Light::Type::Point;
+    point.position = glm::vec3(2.0f, 4.0f, 3.0f) * r;
+    point.intensity = glm::vec3(0.8f);
+    Light sun;
+    sun.type = Light::Type::Directional;
+    sun.direction = {-1.0f, -1.0f, -1.0f};
+    sun.intensity = glm::vec3(0.4f);
+    s.lights = {point, sun};
+    SceneObject o;
+    o.mesh = "generated";
+    o.material.kd = glm::vec3(0.7f, 0.3f, 0.3f);
+    o.material.ka = *o.material.kd * 0.3f;
+    o.material.ks = glm::vec3(0.5f);
+    o.material.shininess = 32.0f;
+    s.objects.push_back(o);
+    return s;
+}
+
+// One triangle count (or the user's scene): the geometry every backend uploads.
+struct Group {
+    std::string mesh;
+    std::size_t requested = 0;
+    Scene scene; // for a generated mesh: the scene at the first size (camera refit per size)
+    Geometry geometry;
+    float radius = 1.0f;
+};
+
+Group generatedGroup(const std::string& mesh, std::size_t triangles) {
+    Group g;
+    g.mesh = mesh;
+    g.requested = triangles;
+    MeshPart part = mesh == "torus" ? makeTorusWithTriangles(triangles) : makeSphereWithTriangles(triangles);
+    g.radius = 0.0f;
+    for (const glm::vec3& p : part.positions)
+        g.radius = std::max(g.radius, glm::length(p));
+    g.scene = generatedScene(g.radius, {1, 1});
+    g.geometry = buildGeometry(g.scene, std::vector<Mesh>{meshOf(std::move(part))});
+    return g;
+}
+
+FrameParams frameFor(const Group& g, BenchSize size, Shading model, bool generated) {
+    Scene s = generated ? generatedScene(g.radius, size) : g.scene;
+    s.width = size.width;
+    s.height = size.height;
+    return frameFromScene(s, g.geometry, model);
+}
+
+// ---- measuring -------------------------------------------------------------
+
+struct Runner {
+    Backend backend;
+    std::unique_ptr<Renderer> renderer;
+};
+
+BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames) {
+    for (int i = 0; i < warmup; ++i)
+        r.render(frame); // pipelines compile at first use; buffers grow
+    std::vector<double> wall;
+    std::vector<double> gpuFrame;
+    std::vector<std::pair<std::string, std::vector<double>>> passes; // in first-seen order
+    BenchPoint p;
+    for (int i = 0; i < frames; ++i) {
+        auto start = std::chrono::steady_clock::now();
+        r.render(frame);
+        auto end = std::chrono::steady_clock::now();
+        wall.push_back(std::chrono::duration<double, std::milli>(end - start).count());
+        const FrameStats& stats = r.stats();
+        for (const PassTime& t : stats.passes) {
+            if (t.name == "frame") {
+                gpuFrame.push_back(t.ms);
+                continue;
+            }
+            auto it =
+                std::find_if(passes.begin(), passes.end(), [&](const auto& e) { return e.first == t.name; });
+            if (it == passes.end()) it = passes.insert(passes.end(), {t.name, {}});
+            it->second.push_back(t.ms);
+        }
+        p.attempts = std::max(p.attempts, stats.attempts);
+    }
+    const FrameStats& stats = r.stats();
+    p.wallMs = figureOf(wall);
+    if (!gpuFrame.empty()) p.frameMs = figureOf(gpuFrame);
+    for (auto& [name, times] : passes)
+        p.passes.push_back({name, figureOf(times)});
+    p.deviceBytes = stats.deviceBytes;
+    p.geometryBytes = stats.geometryBytes;
+    p.intermediateBytes = stats.intermediateBytes;
+    p.workItems = stats.workItems;
+    return p;
+}
+
+// Fills the ratio of every point whose other backend ran at the same point.
+void setRatios(std::vector<BenchPoint>& points) {
+    auto same = [](const BenchPoint& a, const BenchPoint& b) {
+        return a.mesh == b.mesh && a.triangles == b.triangles && a.size == b.size && a.model == b.model;
+    };
+    for (BenchPoint& c : points) {
+        if (c.backend != Backend::Compute || !c.frameMs) continue;
+        for (BenchPoint& r : points)
+            if (r.backend == Backend::Raster && r.frameMs && same(c, r) && r.frameMs->median > 0.0) {
+                c.ratio = r.ratio = c.frameMs->median / r.frameMs->median;
+            }
+    }
+}
+
+// ---- outputs ---------------------------------------------------------------
+
+Json figureJson(const BenchFigure& f) {
+    return Json{{"median", f.median}, {"min", f.min}, {"max", f.max}};
+}
+
+Json recordJson(const BenchPoint& p, const BenchPlan& plan) {
+    Json env = Json::object();
+    for (const char* name : {"VKSHADE_VALIDATION", "VKSHADE_FORCE_STAGING", "LP_NUM_THREADS"}) {
+        const char* v = std::getenv(name);
+        env[name] = v ? Json(v) : Json(nullptr);
+    }
+    Json passes = Json::array();
+    for (const BenchPass& pass : p.passes)
+        passes.push_back(
+            {{"name", pass.name}, {"median", pass.ms.median}, {"min", pass.ms.min}, {"max", pass.ms.max}});
+    return Json{
+        {"vkshade_commit", VKSHADE_COMMIT},
+        {"device", p.device},
+        {"driver", p.driver},
+        {"cpu_threads", std::thread::hardware_concurrency()},
+        {"environment", env},
+        {"mesh", p.mesh},
+        {"scene", plan.scene.empty() ? Json(nullptr) : Json(plan.scene.string())},
+        {"triangles_requested", p.trianglesRequested ? Json(p.trianglesRequested) : Json(nullptr)},
+        {"triangles", p.triangles},
+        {"vertices", p.vertices},
+        {"width", p.size.width},
+        {"height", p.size.height},
+        {"pixels", std::size_t(p.size.width) * p.size.height},
+        {"shading", toString(p.model)},
+        {"backend", toString(p.backend)},
+        {"warmup_frames", plan.warmup},
+        {"timed_frames", plan.frames},
+        {"frame_ms", p.frameMs ? figureJson(*p.frameMs) : Json(nullptr)},
+        {"wall_ms", figureJson(p.wallMs)},
+        {"passes_ms", passes},
+        {"device_bytes", p.deviceBytes},
+        {"geometry_bytes", p.geometryBytes},
+        {"intermediate_bytes", p.intermediateBytes},
+        {"intermediate_bytes_per_triangle",
+         p.triangles ? double(p.intermediateBytes) / double(p.triangles) : 0.0},
+        {"work_items", p.workItems},
+        {"attempts", p.attempts},
+        {"ratio_compute_over_raster", p.ratio ? Json(*p.ratio) : Json(nullptr)},
+    };
+}
+
+std::string jsonLines(const std::vector<BenchPoint>& points, const BenchPlan& plan) {
+    std::string text;
+    for (const BenchPoint& p : points)
+        text += recordJson(p, plan).dump() + "\n";
+    return text;
+}
+
+void printTable(std::ostream& out, const std::vector<BenchPoint>& points) {
+    const std::vector<std::string> header = {"mesh",    "triangles", "size",      "model",
+                                             "backend", "frame ms",  "[min-max]", "wall ms",
+                                             "MiB",     "B/tri",     "c/r",       "passes (median ms)"};
+    // Columns 1 and 5..10 hold numbers (right-aligned); the others text.
+    auto numeric = [](std::size_t c) { return c == 1 || (c >= 5 && c <= 10 && c != 6); };
+    std::vector<std::vector<std::string>> rows = {header};
+    for (const BenchPoint& p : points) {
+        std::string passes;
+        for (const BenchPass& pass : p.passes)
+            passes += (passes.empty() ? "" : " ") + pass.name + " " + format("%.2f", pass.ms.median);
+        rows.push_back({p.mesh, std::to_string(p.triangles),
+                        std::to_string(p.size.width) + "x" + std::to_string(p.size.height), toString(p.model),
+                        toString(p.backend), p.frameMs ? format("%.2f", p.frameMs->median) : "-",
+                        p.frameMs ? format("[%.2f", p.frameMs->min) + format("-%.2f]", p.frameMs->max) : "-",
+                        format("%.2f", p.wallMs.median),
+                        format("%.1f", double(p.deviceBytes) / double(kMega)),
+                        format("%.1f", p.triangles ? double(p.intermediateBytes) / double(p.triangles) : 0.0),
+                        p.ratio ? format("%.2f", *p.ratio) : "-", passes});
+    }
+    std::vector<std::size_t> width(header.size(), 0);
+    for (const auto& row : rows)
+        for (std::size_t c = 0; c < row.size(); ++c)
+            width[c] = std::max(width[c], row[c].size());
+    for (const auto& row : rows) {
+        std::string line;
+        for (std::size_t c = 0; c < row.size(); ++c) {
+            std::string pad(width[c] - row[c].size(), ' ');
+            if (c) line += "  ";
+            line += numeric(c) ? pad + row[c] : (c + 1 == row.size() ? row[c] : row[c] + pad);
+        }
+        out << line << "\n";
+    }
+}
+
+// A gnuplot single-quoted string ('' is a quote inside one).
+std::string gnuplotQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s)
+        q += c == '\'' ? std::string("''") : std::string(1, c);
+    return q + "'";
+}
+
+// Frame time against triangle count (at the largest size) and against pixel
+// count (at the largest triangle count): two panels of one PNG, one line per
+// model and backend, drawn by gnuplot.
+void writePlot(const BenchPlan& plan, const std::vector<BenchPoint>& points) {
+    BenchSize bigSize = plan.sizes.front();
+    std::size_t bigTriangles = 0;
+    for (const BenchSize& s : plan.sizes)
+        if (std::size_t(s.width) * s.height > std::size_t(bigSize.width) * bigSize.height) bigSize = s;
+    for (const BenchPoint& p : points)
+        bigTriangles = std::max(bigTriangles, p.triangles);
+
+    static constexpr std::array<const char*, 4> kColors = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a"};
+    std::ostringstream data;
+    data.precision(10);
+    std::string plots[2];
+    int block = 0;
+    const std::string sizeName = std::to_string(bigSize.width) + "x" + std::to_string(bigSize.height);
+    for (int panel = 0; panel < 2; ++panel) {
+        double lo = 0.0, hi = 0.0;
+        for (Shading model : plan.models)
+            for (Backend backend : plan.backends) {
+                std::vector<std::pair<double, double>> xy;
+                for (const BenchPoint& p : points) {
+                    if (p.model != model || p.backend != backend || !p.frameMs) continue;
+                    if (panel == 0 && p.size == bigSize)
+                        xy.push_back({double(p.triangles), p.frameMs->median});
+                    if (panel == 1 && p.triangles == bigTriangles)
+                        xy.push_back({double(p.size.width) * p.size.height, p.frameMs->median});
+                }
+                if (xy.empty()) continue;
+                std::sort(xy.begin(), xy.end());
+                lo = lo == 0.0 ? xy.front().first : std::min(lo, xy.front().first);
+                hi = std::max(hi, xy.back().first);
+                data << "$d" << block << " << EOD\n";
+                for (auto [x, y] : xy)
+                    data << x << " " << y << "\n";
+                data << "EOD\n";
+                const bool compute = backend == Backend::Compute;
+                plots[panel] += (plots[panel].empty() ? "plot " : ", \\\n     ") +
+                                ("$d" + std::to_string(block)) + " using 1:2 with linespoints lw 2 lc rgb '" +
+                                kColors[std::size_t(model)] + "' dt " + (compute ? "1" : "2") + " pt " +
+                                (compute ? "7" : "6") + " title '" + toString(model) + " " +
+                                toString(backend) + "'";
+                ++block;
+            }
+        if (panel == 1 && !plots[panel].empty()) { // name the sizes on the pixel axis
+            std::string tics;
+            for (const BenchSize& s : plan.sizes)
+                tics += (tics.empty() ? "" : ", ") +
+                        gnuplotQuote(std::to_string(s.width) + "x" + std::to_string(s.height)) + " " +
+                        std::to_string(std::size_t(s.width) * s.height);
+            plots[panel] = "set xtics (" + tics + ")\n" + plots[panel];
+        }
+        // A single x value: widen the range by hand (gnuplot warns on an empty one).
+        if (!plots[panel].empty())
+            plots[panel] =
+                (lo == hi ? "set xrange [" + std::to_string(lo / 2) + ":" + std::to_string(hi * 2) + "]\n"
+                          : std::string("set autoscale x\n")) +
+                plots[panel];
+    }
+    if (block == 0) throw RenderError("--plot: no point has a GPU frame time to plot");
+
+    const fs::path tmp = temporaryPath(plan.plot);
+    std::ostringstream script;
+    script << "set terminal pngcairo size 1600,600 noenhanced font 'sans,10'\n"
+           << "set output " << gnuplotQuote(tmp.string()) << "\n"
+           << data.str() << "set multiplot layout 1,2 title "
+           << gnuplotQuote("vkshade bench (" + std::string(VKSHADE_COMMIT) + "): " + points.at(0).device +
+                           ", " + std::to_string(plan.frames) + " frames a point")
+           << "\nset grid\nset logscale xy\nset key top left\nset ylabel 'GPU frame time (ms, median)'\n"
+           << "set xlabel 'triangles'\nset format x '%.0s%c'\nset title "
+           << gnuplotQuote("against triangles at " + sizeName) << "\n"
+           << plots[0] << "\nset xlabel 'pixels'\nset title "
+           << gnuplotQuote("against pixels at " + std::to_string(bigTriangles) + " triangles") << "\n"
+           << plots[1] << "\nunset multiplot\nset output\n";
+
+    std::string command = "'"; // sh single quotes; a quote inside becomes '\''
+    for (char c : plan.gnuplot)
+        command += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    command += "'";
+    auto oldPipe = std::signal(SIGPIPE, SIG_IGN); // a dead gnuplot fails the write, not the process
+    FILE* pipe = ::popen(command.c_str(), "w");
+    if (!pipe) {
+        std::signal(SIGPIPE, oldPipe);
+        throw RenderError("--plot: cannot run " + plan.gnuplot);
+    }
+    const std::string text = script.str();
+    bool written = std::fwrite(text.data(), 1, text.size(), pipe) == text.size();
+    int status = ::pclose(pipe);
+    std::signal(SIGPIPE, oldPipe);
+    std::error_code ec;
+    if (!written || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(tmp, ec)) {
+        fs::remove(tmp, ec);
+        throw RenderError("--plot: gnuplot failed" +
+                          (WIFEXITED(status) ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")" : ""));
+    }
+    commit(tmp, plan.plot);
+}
+
+} // namespace
+
+std::size_t parseTriangleCount(std::string_view s) {
+    std::string text(s);
+    std::size_t unit = 1;
+    if (!text.empty() && (text.back() == 'K' || text.back() == 'k')) unit = kKilo;
+    if (!text.empty() && (text.back() == 'M' || text.back() == 'm')) unit = kMega;
+    if (unit != 1) text.pop_back();
+    char* end = nullptr;
+    unsigned long long v = text.empty() || !std::isdigit(static_cast<unsigned char>(text[0]))
+                               ? 0
+                               : std::strtoull(text.c_str(), &end, 10);
+    if (v == 0 || *end || v > kMaxTriangles / unit || v * unit < kMinTriangles)
+        throw InputError("--triangles: expected a count from 8 to 64M such as 5000, 16K or 1M (K = 1024, "
+                         "M = 1048576), got '" +
+                         std::string(s) + "'");
+    return std::size_t(v * unit);
+}
+
+std::string triangleLabel(std::size_t n) {
+    if (n % kMega == 0) return std::to_string(n / kMega) + "M";
+    if (n % kKilo == 0) return std::to_string(n / kKilo) + "K";
+    return std::to_string(n);
+}
+
+BenchPlan planBench(const BenchArgs& a) {
+    BenchPlan plan;
+    if (!a.scene.empty() && (!a.triangles.empty() || !a.mesh.empty()))
+        throw InputError(
+            "--scene benchmarks a scene's own geometry: it cannot be combined with --triangles or --mesh");
+    if (!a.mesh.empty()) {
+        if (a.mesh != "sphere" && a.mesh != "torus")
+            throw InputError("--mesh: expected sphere or torus, got '" + a.mesh + "'");
+        plan.mesh = a.mesh;
+    }
+    plan.scene = a.scene;
+    if (plan.scene.empty())
+        plan.triangles = parseList<std::size_t>("--triangles", a.triangles,
+                                                a.quick ? "1K,16K" : "1K,16K,256K,1M,4M", parseTriangleCount);
+    plan.sizes = parseList<BenchSize>("--size", a.sizes, a.quick ? "512x512" : "512x512,1920x1080,3840x2160",
+                                      parseBenchSize);
+    plan.models =
+        parseList<Shading>("--shading", a.shading, "constant,flat,gouraud,phong", [](const std::string& s) {
+            auto m = parseShading(s);
+            if (!m) throw InputError("--shading: expected constant, flat, gouraud or phong, got '" + s + "'");
+            return *m;
+        });
+    plan.backends = parseList<Backend>("--backend", a.backends, "compute,raster", [](const std::string& s) {
+        auto b = parseBackend(s);
+        if (!b) throw InputError("--backend: expected compute or raster, got '" + s + "'");
+        return *b;
+    });
+    plan.warmup = parseCount("--warmup", a.warmup, a.quick ? 2 : 3, 0);
+    plan.frames = parseCount("--frames", a.frames, a.quick ? 5 : 10, 1);
+    plan.device = a.device;
+    plan.json = a.json;
+    plan.plot = a.plot;
+    if (!plan.json.empty()) checkOutput("--json", plan.json);
+    if (!plan.plot.empty()) {
+        std::string ext = plan.plot.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return char(std::tolower(c)); });
+        if (ext != ".png") throw InputError("--plot: expected a .png file, got '" + a.plot + "'");
+        checkOutput("--plot", plan.plot);
+        plan.gnuplot = findOnPath("gnuplot");
+        if (plan.gnuplot.empty())
+            throw std::runtime_error(
+                "--plot needs gnuplot, which is not on PATH (Debian: apt install gnuplot-nox)");
+    }
+    return plan;
+}
+
+std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std::ostream& progress) {
+    const bool generated = plan.scene.empty();
+    Scene userScene;
+    if (!generated) userScene = loadScene(plan.scene); // bad scenes fail before any device work
+
+    // One renderer per backend for the whole sweep; a backend that cannot be
+    // created (not built, unsupported) is skipped while another one runs.
+    std::vector<Runner> runners;
+    std::vector<std::pair<Backend, std::string>> failures;
+    for (Backend b : plan.backends) {
+        try {
+            RendererOptions o;
+            o.backend = b;
+            o.device = plan.device;
+            runners.push_back({b, std::make_unique<Renderer>(o)});
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& e) {
+            failures.push_back({b, e.what()});
+        }
+    }
+    if (runners.empty()) throw RenderError(failures.front().second); // e.g. no such device
+    for (const auto& [b, what] : failures)
+        progress << "vkshade: warning: skipping the " << toString(b) << " backend: " << what << "\n";
+    for (const Runner& r : runners)
+        progress << "vkshade: " << toString(r.backend) << ": " << r.renderer->deviceName() << " ("
+                 << r.renderer->driverInfo() << ")\n";
+
+    const std::size_t groups = generated ? plan.triangles.size() : 1;
+    const std::size_t S = plan.sizes.size(), M = plan.models.size(), B = runners.size();
+    const std::size_t total = groups * S * M * B;
+    std::size_t done = 0;
+    std::vector<BenchPoint> points; // table order: group, size, model, backend
+    for (std::size_t gi = 0; gi < groups; ++gi) {
+        Group g;
+        if (generated) {
+            progress << "vkshade: building a " << triangleLabel(plan.triangles[gi]) << "-triangle "
+                     << plan.mesh << "\n";
+            g = generatedGroup(plan.mesh, plan.triangles[gi]);
+        } else {
+            g.mesh = plan.scene.filename().string();
+            g.scene = userScene;
+            g.geometry = loadGeometry(userScene);
+            for (const std::string& w : g.geometry.warnings)
+                progress << "vkshade: warning: " << w << "\n";
+        }
+        const std::string label =
+            generated ? triangleLabel(g.requested) + " tris"
+                      : g.mesh + " (" + std::to_string(g.geometry.triangles.size()) + " tris)";
+        std::vector<BenchPoint> group(S * M * B);
+        for (std::size_t bi = 0; bi < B; ++bi) {
+            Renderer& r = *runners[bi].renderer;
+            r.upload(g.geometry); // once per triangle count and backend, outside the timed frames
+            for (std::size_t si = 0; si < S; ++si)
+                for (std::size_t mi = 0; mi < M; ++mi) {
+                    const BenchSize size = plan.sizes[si];
+                    progress << "[" << ++done << "/" << total << "] " << label << " " << size.width << "x"
+                             << size.height << " " << toString(plan.models[mi]) << " "
+                             << toString(runners[bi].backend) << " ..." << std::flush;
+                    BenchPoint p =
+                        measure(r, frameFor(g, size, plan.models[mi], generated), plan.warmup, plan.frames);
+                    std::vector<std::string> messages = r.takeValidationMessages();
+                    for (const std::string& m : messages)
+                        progress << "\nvkshade: validation " << m;
+                    if (!messages.empty())
+                        throw RenderError(std::to_string(messages.size()) + " Vulkan validation messages");
+                    progress << " " << (p.frameMs ? format("%.2f", p.frameMs->median) : "-") << " ms\n";
+                    p.mesh = g.mesh;
+                    p.trianglesRequested = g.requested;
+                    p.triangles = g.geometry.triangles.size();
+                    p.vertices = g.geometry.positions.size();
+                    p.size = size;
+                    p.model = plan.models[mi];
+                    p.backend = runners[bi].backend;
+                    p.device = r.deviceName();
+                    p.driver = r.driverInfo();
+                    group[(si * M + mi) * B + bi] = std::move(p);
+                }
+        }
+        setRatios(group);
+        points.insert(points.end(), std::make_move_iterator(group.begin()),
+                      std::make_move_iterator(group.end()));
+        if (!plan.json.empty()) writeFileAtomically(plan.json, jsonLines(points, plan));
+    }
+
+    table << "vkshade bench, commit " << VKSHADE_COMMIT << ": " << runners.front().renderer->deviceName()
+          << " (" << runners.front().renderer->driverInfo() << "), " << plan.warmup << " warm-up + "
+          << plan.frames
+          << " timed frames a point; frame = GPU timestamps, wall = host time around render()\n";
+    if (const char* v = std::getenv("VKSHADE_VALIDATION"); v && *v && std::string(v) != "0")
+        table << "note: VKSHADE_VALIDATION is on; times include the validation layer's overhead\n";
+    table << "\n";
+    printTable(table, points);
+    if (!plan.plot.empty()) writePlot(plan, points);
+    return points;
+}
+
+int benchCommand(const BenchArgs& args, std::ostream& out, std::ostream& err) {
+    runBench(planBench(args), out, err);
+    return 0;
+}
+
+} // namespace vkshade

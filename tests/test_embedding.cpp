@@ -1,0 +1,268 @@
+// vkshade as a render backend inside an application: the application creates
+// its own instance, device and image, lends them to vkshade, renders frames
+// with changing camera and lights into its image, and reads the pixels itself.
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <vulkan/vulkan.h>
+
+#include "gpu.h"
+
+namespace vkshade::test {
+namespace {
+
+#define APP_CHECK(call) ASSERT_EQ((call), VK_SUCCESS) << #call
+
+VKAPI_ATTR VkBool32 VKAPI_CALL appMessenger(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                            const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+    static_cast<std::vector<std::string>*>(user)->push_back(data->pMessage);
+    return VK_FALSE;
+}
+
+// The application's own Vulkan objects, made the way an application would.
+class App : public ::testing::Test {
+protected:
+    void SetUp() override {
+        VkApplicationInfo app = {VK_STRUCTURE_TYPE_APPLICATION_INFO};
+        app.apiVersion = VK_API_VERSION_1_2;
+        const char* layers[] = {"VK_LAYER_KHRONOS_validation"};
+        const char* extensions[] = {VK_EXT_DEBUG_UTILS_EXTENSION_NAME};
+        VkDebugUtilsMessengerCreateInfoEXT m = {VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+        m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+        m.pfnUserCallback = appMessenger;
+        m.pUserData = &messages;
+        VkInstanceCreateInfo ii = {VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, &m};
+        ii.pApplicationInfo = &app;
+        ii.enabledLayerCount = 1;
+        ii.ppEnabledLayerNames = layers;
+        ii.enabledExtensionCount = 1;
+        ii.ppEnabledExtensionNames = extensions;
+        APP_CHECK(vkCreateInstance(&ii, nullptr, &instance));
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+        APP_CHECK(create(instance, &m, nullptr, &messenger));
+
+        std::uint32_t count = 1;
+        vkEnumeratePhysicalDevices(instance, &count, &physical);
+        ASSERT_GE(count, 1u);
+        float priority = 1.0f;
+        VkDeviceQueueCreateInfo qi = {VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+        qi.queueFamilyIndex = 0; // lavapipe and most GPUs: family 0 does graphics, compute and transfer
+        qi.queueCount = 1;
+        qi.pQueuePriorities = &priority;
+        VkPhysicalDeviceVulkan12Features f12 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+        f12.shaderBufferInt64Atomics = VK_TRUE;
+        VkPhysicalDeviceFeatures2 f = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
+        f.features.shaderInt64 = VK_TRUE;
+        VkDeviceCreateInfo di = {VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f};
+        di.queueCreateInfoCount = 1;
+        di.pQueueCreateInfos = &qi;
+        APP_CHECK(vkCreateDevice(physical, &di, nullptr, &device));
+        vkGetDeviceQueue(device, 0, 0, &queue);
+        VkCommandPoolCreateInfo pi = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        APP_CHECK(vkCreateCommandPool(device, &pi, nullptr, &pool));
+    }
+
+    void TearDown() override {
+        if (device) {
+            vkDeviceWaitIdle(device);
+            vkDestroyCommandPool(device, pool, nullptr);
+            vkDestroyDevice(device, nullptr);
+        }
+        if (messenger) {
+            auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+                vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
+            destroy(instance, messenger, nullptr);
+        }
+        if (instance) vkDestroyInstance(instance, nullptr);
+        for (const std::string& m : messages) ADD_FAILURE() << "validation: " << m;
+    }
+
+    std::uint32_t memoryType(std::uint32_t bits, VkMemoryPropertyFlags want) {
+        VkPhysicalDeviceMemoryProperties mp;
+        vkGetPhysicalDeviceMemoryProperties(physical, &mp);
+        for (std::uint32_t i = 0; i < mp.memoryTypeCount; ++i)
+            if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & want) == want) return i;
+        return 0;
+    }
+
+    VkDeviceMemory allocate(VkMemoryRequirements req, VkMemoryPropertyFlags want) {
+        VkMemoryAllocateInfo ai = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        ai.allocationSize = req.size;
+        ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
+        VkDeviceMemory mem = VK_NULL_HANDLE;
+        EXPECT_EQ(vkAllocateMemory(device, &ai, nullptr, &mem), VK_SUCCESS);
+        return mem;
+    }
+
+    std::vector<std::string> messages;
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    VkCommandPool pool = VK_NULL_HANDLE;
+};
+
+constexpr int kW = 96, kH = 72;
+
+Scene embeddedScene() {
+    Scene s = basicScene(kW, kH, {0.0f, 0.5f, 3.0f});
+    addObject(s, Shading::Phong);
+    return s;
+}
+
+TEST_F(App, RendersFramesIntoTheApplicationsImage) {
+    // The application's image and a host-visible buffer it reads the image through.
+    VkImageCreateInfo ici = {VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ici.imageType = VK_IMAGE_TYPE_2D;
+    ici.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    ici.extent = {kW, kH, 1};
+    ici.mipLevels = ici.arrayLayers = 1;
+    ici.samples = VK_SAMPLE_COUNT_1_BIT;
+    ici.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ici.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    VkImage image;
+    APP_CHECK(vkCreateImage(device, &ici, nullptr, &image));
+    VkMemoryRequirements ireq;
+    vkGetImageMemoryRequirements(device, image, &ireq);
+    VkDeviceMemory imageMemory = allocate(ireq, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    APP_CHECK(vkBindImageMemory(device, image, imageMemory, 0));
+
+    const VkDeviceSize bytes = VkDeviceSize(kW) * kH * 16;
+    VkBufferCreateInfo bci = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bci.size = bytes;
+    bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    VkBuffer readback;
+    APP_CHECK(vkCreateBuffer(device, &bci, nullptr, &readback));
+    VkMemoryRequirements breq;
+    vkGetBufferMemoryRequirements(device, readback, &breq);
+    VkDeviceMemory readbackMemory =
+        allocate(breq, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    APP_CHECK(vkBindBufferMemory(device, readback, readbackMemory, 0));
+    void* mapped = nullptr;
+    APP_CHECK(vkMapMemory(device, readbackMemory, 0, VK_WHOLE_SIZE, 0, &mapped));
+
+    VkFenceCreateInfo fi = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence;
+    APP_CHECK(vkCreateFence(device, &fi, nullptr, &fence));
+    VkSemaphoreCreateInfo si = {VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VkSemaphore rendered;
+    APP_CHECK(vkCreateSemaphore(device, &si, nullptr, &rendered));
+    VkCommandBufferAllocateInfo cai = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cai.commandPool = pool;
+    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cai.commandBufferCount = 1;
+    VkCommandBuffer cmd;
+    APP_CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
+
+    {
+        RendererOptions options;
+        options.external = ExternalDevice{instance, physical, device, 0, 0};
+        Renderer renderer(options);
+        Scene scene = embeddedScene();
+        Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeSphere(1.0f, 16, 32))});
+        renderer.upload(geometry);
+        const std::size_t uploaded = renderer.geometryBytesUploaded();
+
+        std::vector<glm::vec4> previous;
+        VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
+        for (int frame = 0; frame < 4; ++frame) {
+            // Camera and light move every frame; the geometry stays where it was uploaded.
+            scene.camera.eye = glm::vec3(std::sin(0.4f * frame) * 3.0f, 0.5f, std::cos(0.4f * frame) * 3.0f);
+            scene.lights[0].position = glm::vec3(2.0f - frame, 4.0f, 3.0f);
+            FrameParams params = frameFromScene(scene, geometry);
+
+            FrameSync sync;
+            sync.signal = {rendered};
+            renderer.renderToImage(params, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, sync);
+            layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+
+            // The application's own work waits on vkshade's semaphore: copy the image out.
+            VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+            APP_CHECK(vkBeginCommandBuffer(cmd, &begin));
+            VkBufferImageCopy region = {};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {kW, kH, 1};
+            vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback, 1, &region);
+            VkMemoryBarrier toHost = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+            toHost.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0,
+                                 nullptr, 0, nullptr);
+            APP_CHECK(vkEndCommandBuffer(cmd));
+            VkPipelineStageFlags stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+            VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+            submit.waitSemaphoreCount = 1;
+            submit.pWaitSemaphores = &rendered;
+            submit.pWaitDstStageMask = &stage;
+            submit.commandBufferCount = 1;
+            submit.pCommandBuffers = &cmd;
+            APP_CHECK(vkQueueSubmit(queue, 1, &submit, fence));
+            APP_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+            APP_CHECK(vkResetFences(device, 1, &fence));
+
+            std::vector<glm::vec4> pixels(std::size_t(kW) * kH);
+            std::memcpy(pixels.data(), mapped, bytes);
+            // The same frame read back by vkshade itself: bit-identical.
+            Image expected = renderer.render(params);
+            ASSERT_EQ(expected.pixels.size(), pixels.size());
+            EXPECT_EQ(std::memcmp(expected.pixels.data(), pixels.data(), bytes), 0) << "frame " << frame;
+            Image asImage{kW, kH, pixels};
+            EXPECT_GT(countNonBackground(asImage, scene.background), 1000u) << "frame " << frame;
+            if (!previous.empty()) EXPECT_NE(std::memcmp(previous.data(), pixels.data(), bytes), 0);
+            previous = pixels;
+        }
+        EXPECT_EQ(renderer.geometryBytesUploaded(), uploaded); // no geometry re-uploaded
+    }
+
+    vkDestroySemaphore(device, rendered, nullptr);
+    vkDestroyFence(device, fence, nullptr);
+    vkDestroyBuffer(device, readback, nullptr);
+    vkFreeMemory(device, readbackMemory, nullptr);
+    vkDestroyImage(device, image, nullptr);
+    vkFreeMemory(device, imageMemory, nullptr);
+}
+
+TEST_F(App, RendersIntoTheApplicationsBufferWithAFence) {
+    const VkDeviceSize bytes = VkDeviceSize(kW) * kH * 16, offset = 256;
+    VkBufferCreateInfo bci = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bci.size = bytes + offset;
+    bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    VkBuffer buffer;
+    APP_CHECK(vkCreateBuffer(device, &bci, nullptr, &buffer));
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device, buffer, &req);
+    VkDeviceMemory memory = allocate(req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    APP_CHECK(vkBindBufferMemory(device, buffer, memory, 0));
+    VkFenceCreateInfo fi = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence;
+    APP_CHECK(vkCreateFence(device, &fi, nullptr, &fence));
+    {
+        RendererOptions options;
+        options.external = ExternalDevice{instance, physical, device, 0, 0};
+        Renderer renderer(options);
+        Scene scene = embeddedScene();
+        Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeTorus(0.8f, 0.3f, 24, 12))});
+        renderer.upload(geometry);
+        FrameParams params = frameFromScene(scene, geometry);
+        FrameSync sync;
+        sync.fence = fence;
+        renderer.renderToBuffer(params, buffer, offset, sync);
+        APP_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+        void* mapped = nullptr;
+        APP_CHECK(vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped));
+        Image expected = renderer.render(params);
+        EXPECT_EQ(std::memcmp(static_cast<char*>(mapped) + offset, expected.pixels.data(), bytes), 0);
+        vkUnmapMemory(device, memory);
+    }
+    vkDestroyFence(device, fence, nullptr);
+    vkDestroyBuffer(device, buffer, nullptr);
+    vkFreeMemory(device, memory, nullptr);
+}
+
+} // namespace
+} // namespace vkshade::test
