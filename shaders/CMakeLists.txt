@@ -5,4 +5,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   args.comp
   raster.comp
   shade.comp
+  facets.comp
+  draw.vert
+  draw.frag
 )

@@ -25,9 +25,22 @@ inline std::filesystem::path sourceDir() {
     return env ? std::filesystem::path(env) : std::filesystem::path(VKSHADE_SOURCE_DIR_DEFAULT);
 }
 
+inline std::map<Backend, std::unique_ptr<Renderer>>& renderers() {
+    static std::map<Backend, std::unique_ptr<Renderer>> map;
+    return map;
+}
+
+// Destroys the renderers when the tests end, before exit: exit handlers run in
+// reverse order of registration, so the validation layer's static state (the
+// layer is loaded after the map is made) would go first, and the renderers'
+// Vulkan calls through it crash (seen with two renderers in one process).
+struct ReleaseRenderers : ::testing::Environment {
+    void TearDown() override { renderers().clear(); }
+};
+inline ::testing::Environment* const kReleaseRenderers = ::testing::AddGlobalTestEnvironment(new ReleaseRenderers);
+
 inline Renderer& rendererFor(Backend backend) {
-    static std::map<Backend, std::unique_ptr<Renderer>> renderers;
-    auto& r = renderers[backend];
+    auto& r = renderers()[backend];
     if (!r) {
         RendererOptions o;
         o.backend = backend;

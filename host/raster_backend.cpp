@@ -1,0 +1,535 @@
+// The raster backend: Vulkan's own graphics pipeline on the same device, the
+// oracle and baseline for the compute pipeline. A compute pre-pass lights
+// flat facets (facets.comp); one non-indexed draw of 3 vertices per triangle
+// pulls the geometry from the same storage buffers (draw.vert, draw.frag)
+// into an offscreen R32G32B32A32_SFLOAT colour and D32_SFLOAT depth
+// attachment; the colour image is copied to a buffer and read back.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "backend.h"
+#include "check.h"
+#include "program.h"
+#include "timer.h"
+
+#include "draw.frag.h"
+#include "draw.vert.h"
+#include "facets.comp.h"
+
+namespace vkshade {
+namespace {
+
+using namespace gpu;
+
+// The push constants of bindings.h (only facets.comp reads them).
+struct Push {
+    std::uint32_t count;
+    std::uint32_t first;
+    std::uint32_t stride;
+};
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+// Bindings 0 to kBindingFaceColor of config.h; the passes here leave
+// kBindingVertexOut unused, and it is pointed at the face colours.
+constexpr std::uint32_t kRasterBindings = kBindingFaceColor + 1;
+constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
+    std::array<VkDescriptorType, kRasterBindings> t{};
+    t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    t[kBindingFrame] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    return t;
+}();
+constexpr VkShaderStageFlags kStages =
+    VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+
+// Bytes per pixel: colour attachment (16), depth attachment (4), readback buffer (16).
+constexpr std::size_t kBytesPerPixel = 16 + 4 + 16;
+
+// gl_VertexIndex is a signed 32-bit int: at most this many triangles per draw.
+constexpr std::uint64_t kMaxTriangles = std::uint64_t(std::numeric_limits<std::int32_t>::max()) / 3;
+
+// An image, its memory and its view; owned, destroyed by destroyAttachment.
+struct Attachment {
+    VkImage image = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkDeviceSize bytes = 0;
+};
+
+void destroyAttachment(Attachment& a, const vk::Context& ctx) {
+    if (a.view) vkDestroyImageView(ctx.device, a.view, nullptr);
+    if (a.image) vkDestroyImage(ctx.device, a.image, nullptr);
+    if (a.memory) vkFreeMemory(ctx.device, a.memory, nullptr);
+    a = {};
+}
+
+// A 2D single-sample optimal-tiling image in device-local memory with a view of it.
+void createAttachment(Attachment& a, const vk::Context& ctx, VkFormat format, VkImageUsageFlags usage,
+                      VkImageAspectFlags aspect, std::uint32_t width, std::uint32_t height) {
+    VkImageCreateInfo info = {VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = format;
+    info.extent = {width, height, 1};
+    info.mipLevels = 1;
+    info.arrayLayers = 1;
+    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, &a.image));
+    try {
+        VkMemoryRequirements req;
+        vkGetImageMemoryRequirements(ctx.device, a.image, &req);
+        VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        alloc.allocationSize = req.size;
+        alloc.memoryTypeIndex =
+            vk::findMemoryType(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        VK_CHECK(vkAllocateMemory(ctx.device, &alloc, nullptr, &a.memory));
+        VK_CHECK(vkBindImageMemory(ctx.device, a.image, a.memory, 0));
+        a.bytes = req.size;
+
+        VkImageViewCreateInfo viewInfo = {VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        viewInfo.image = a.image;
+        viewInfo.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        viewInfo.format = format;
+        viewInfo.subresourceRange = {aspect, 0, 1, 0, 1};
+        VK_CHECK(vkCreateImageView(ctx.device, &viewInfo, nullptr, &a.view));
+    } catch (...) {
+        destroyAttachment(a, ctx);
+        throw;
+    }
+}
+
+void requireFormat(const vk::Context& ctx, VkFormat format, VkFormatFeatureFlags features, const char* what) {
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice, format, &props);
+    if ((props.optimalTilingFeatures & features) != features)
+        throw std::runtime_error(std::string("the raster backend needs ") + what + " on the Vulkan device '" +
+                                 ctx.properties.deviceName + "'");
+}
+
+// Colour (cleared to the background, then copied out) and depth (cleared to 1,
+// never stored). The external dependencies order the clears after the previous
+// frame's attachment writes and copy, and the copy after this frame's writes;
+// the colour image ends in TRANSFER_SRC_OPTIMAL for the copy.
+VkRenderPass createRenderPass(const vk::Context& ctx) {
+    VkAttachmentDescription attachments[2] = {};
+    attachments[0].format = kColorFormat;
+    attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
+    attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    attachments[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    attachments[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    attachments[1].format = kDepthFormat;
+    attachments[1].samples = VK_SAMPLE_COUNT_1_BIT;
+    attachments[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+
+    VkAttachmentReference colorRef = {0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkAttachmentReference depthRef = {1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription subpass = {};
+    subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    subpass.colorAttachmentCount = 1;
+    subpass.pColorAttachments = &colorRef;
+    subpass.pDepthStencilAttachment = &depthRef;
+
+    const VkPipelineStageFlags attachmentStages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                                  VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                                                  VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    VkSubpassDependency deps[2] = {};
+    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    deps[0].dstSubpass = 0;
+    deps[0].srcStageMask = attachmentStages | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    deps[0].srcAccessMask =
+        VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[0].dstStageMask = attachmentStages;
+    deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[1].srcSubpass = 0;
+    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+
+    VkRenderPassCreateInfo info = {VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    info.attachmentCount = 2;
+    info.pAttachments = attachments;
+    info.subpassCount = 1;
+    info.pSubpasses = &subpass;
+    info.dependencyCount = 2;
+    info.pDependencies = deps;
+    VkRenderPass pass;
+    VK_CHECK(vkCreateRenderPass(ctx.device, &info, nullptr, &pass));
+    return pass;
+}
+
+// The draw pipeline: no vertex inputs (vertex pulling), triangle lists, depth
+// clamp off, the given cull mode with counter-clockwise front faces (the
+// projection flips y, so a facet the viewer sees counter-clockwise has positive
+// Vulkan area), one sample, depth test LESS with writes (equal depth keeps the
+// first triangle; depth 1 fails against the clear value 1), no blending.
+// Viewport and scissor are dynamic, so one pipeline serves every image size.
+VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
+                              VkShaderModule vert, VkShaderModule frag, VkCullModeFlags cull) {
+    VkPipelineShaderStageCreateInfo stages[2] = {};
+    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = vert;
+    stages[0].pName = "main";
+    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = frag;
+    stages[1].pName = "main";
+
+    VkPipelineVertexInputStateCreateInfo vertexInput = {
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly = {
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo viewport = {VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    viewport.viewportCount = 1;
+    viewport.scissorCount = 1;
+
+    VkPipelineRasterizationStateCreateInfo raster = {
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    raster.depthClampEnable = VK_FALSE;
+    raster.rasterizerDiscardEnable = VK_FALSE;
+    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.cullMode = cull;
+    raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    raster.depthBiasEnable = VK_FALSE;
+    raster.lineWidth = 1.0f;
+
+    VkPipelineMultisampleStateCreateInfo multisample = {
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+
+    VkPipelineDepthStencilStateCreateInfo depth = {
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    depth.depthTestEnable = VK_TRUE;
+    depth.depthWriteEnable = VK_TRUE;
+    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+
+    VkPipelineColorBlendAttachmentState blendAttachment = {};
+    blendAttachment.blendEnable = VK_FALSE;
+    blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                     VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    blend.attachmentCount = 1;
+    blend.pAttachments = &blendAttachment;
+
+    VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dynamic = {VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dynamic.dynamicStateCount = 2;
+    dynamic.pDynamicStates = dynamicStates;
+
+    VkGraphicsPipelineCreateInfo info = {VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    info.stageCount = 2;
+    info.pStages = stages;
+    info.pVertexInputState = &vertexInput;
+    info.pInputAssemblyState = &assembly;
+    info.pViewportState = &viewport;
+    info.pRasterizationState = &raster;
+    info.pMultisampleState = &multisample;
+    info.pDepthStencilState = &depth;
+    info.pColorBlendState = &blend;
+    info.pDynamicState = &dynamic;
+    info.layout = layout;
+    info.renderPass = pass;
+    info.subpass = 0;
+    VkPipeline pipeline;
+    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
+    return pipeline;
+}
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessFlags srcAccess,
+                   VkPipelineStageFlags dstStage, VkAccessFlags dstAccess) {
+    VkMemoryBarrier b = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    b.srcAccessMask = srcAccess;
+    b.dstAccessMask = dstAccess;
+    vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 1, &b, 0, nullptr, 0, nullptr);
+}
+
+class RasterBackend final : public BackendImpl {
+  public:
+    explicit RasterBackend(vk::Context& ctx) : ctx_(ctx) {
+        std::uint32_t familyCount = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
+        std::vector<VkQueueFamilyProperties> families(familyCount);
+        vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, families.data());
+        if (ctx.queueFamily >= familyCount || !(families[ctx.queueFamily].queueFlags & VK_QUEUE_GRAPHICS_BIT))
+            throw std::runtime_error(
+                std::string("the raster backend needs a graphics queue, and the Vulkan device '") +
+                ctx.properties.deviceName + "' has none");
+        requireFormat(ctx, kColorFormat,
+                      VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_TRANSFER_SRC_BIT,
+                      "R32G32B32A32_SFLOAT colour attachments");
+        requireFormat(ctx, kDepthFormat, VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                      "D32_SFLOAT depth attachments");
+
+        try {
+            VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+            poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+            poolInfo.queueFamilyIndex = ctx.queueFamily;
+            VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
+            vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, sizeof(Push));
+            vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1);
+            vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
+            frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
+            renderPass_ = createRenderPass(ctx);
+            vk::createTimer(timer_, ctx, 8);
+            vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                             vk::MemoryUse::Device);
+        } catch (...) {
+            destroy();
+            throw;
+        }
+    }
+
+    ~RasterBackend() override { destroy(); }
+
+    void upload(const Geometry& geometry) override {
+        if (geometry.triangles.size() > kMaxTriangles)
+            throw InputError("geometry: " + std::to_string(geometry.triangles.size()) +
+                             " triangles, beyond the raster backend's limit of " +
+                             std::to_string(kMaxTriangles));
+        vkDeviceWaitIdle(ctx_.device);
+        destroyGeometry(geometry_, ctx_);
+        for (vk::Buffer* b : {&items_, &faceColor_})
+            vk::destroyBuffer(*b, ctx_);
+        uploadGeometry(geometry_, ctx_, pool_, geometry);
+        const std::size_t triangles = std::max<std::size_t>(geometry_.triangleCount, 1);
+        vk::createBuffer(faceColor_, ctx_, triangles * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                         vk::MemoryUse::Device);
+        vk::createBuffer(items_, ctx_, std::max<std::size_t>(geometry_.itemCount, 1) * sizeof(ItemGpu),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        descriptorsDirty_ = true;
+    }
+
+    void render(const FrameParams& f, Image& out, FrameStats& stats) override {
+        const vk::Buffer& color = renderToDevice(f, stats);
+        out.width = f.width;
+        out.height = f.height;
+        out.pixels.resize(std::size_t(f.width) * f.height);
+        vk::readBuffer(ctx_, pool_, color, out.pixels.data(), out.pixels.size() * sizeof(glm::vec4));
+    }
+
+    const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
+        checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
+        const VkPhysicalDeviceLimits& limits = ctx_.properties.limits;
+        if (std::uint32_t(f.width) > limits.maxFramebufferWidth ||
+            std::uint32_t(f.height) > limits.maxFramebufferHeight)
+            throw InputError("image size " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                             " is beyond the device's framebuffer limit of " +
+                             std::to_string(limits.maxFramebufferWidth) + "x" +
+                             std::to_string(limits.maxFramebufferHeight));
+        resizeFrame(std::uint32_t(f.width), std::uint32_t(f.height));
+        setLights(f);
+        VkPipeline pipeline = pipelineFor(f.cull);
+
+        FrameGpu frame = makeFrameGpu(f, geometry_.vertexCount, geometry_.triangleCount);
+        std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
+        vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
+        vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
+        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + sizeof frame;
+        if (descriptorsDirty_) writeDescriptors();
+
+        bool anyFlat = false;
+        for (Shading s : f.shading)
+            anyFlat = anyFlat || s == Shading::Flat;
+        vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd, f, pipeline, anyFlat); });
+
+        for (const vk::PassTime& p : vk::timerRead(timer_, ctx_))
+            stats.passes.push_back({p.name, p.ms});
+        stats.workItems = 0;
+        stats.attempts = 1;
+        stats.geometryBytes = geometry_.bytes;
+        stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + faceColor_.size + frame_.size +
+                                  items_.size + lights_.size;
+        stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
+        return pixels_;
+    }
+
+  private:
+    void record(VkCommandBuffer cmd, const FrameParams& f, VkPipeline pipeline, bool anyFlat) {
+        vk::timerBegin(timer_, cmd);
+
+        // Facets: the previous frame's fragment reads of faceColor finish before
+        // this frame's writes; the writes are visible to this frame's fragments.
+        if (anyFlat && geometry_.triangleCount > 0) {
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                          0);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.set,
+                                    0, nullptr);
+            vk::Groups1D groups = vk::groups1D(ctx_, facets_, geometry_.triangleCount);
+            Push push = {geometry_.triangleCount, 0, groups.stride};
+            vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, facets_.pipeline);
+            vk::dispatch1D(cmd, groups);
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+        }
+        vk::timerMark(timer_, cmd, "facets");
+
+        VkClearValue clears[2] = {};
+        clears[0].color = {{f.background.r, f.background.g, f.background.b, 1.0f}};
+        clears[1].depthStencil = {1.0f, 0};
+        VkRenderPassBeginInfo begin = {VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+        begin.renderPass = renderPass_;
+        begin.framebuffer = framebuffer_;
+        begin.renderArea = {{0, 0}, {width_, height_}};
+        begin.clearValueCount = 2;
+        begin.pClearValues = clears;
+        vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+        VkViewport viewport = {0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
+        VkRect2D scissor = {{0, 0}, {width_, height_}};
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.set, 0,
+                                nullptr);
+        // Triangle t is vertices 3t, 3t + 1, 3t + 2; primitive order is triangle order.
+        if (geometry_.triangleCount > 0) vkCmdDraw(cmd, 3 * geometry_.triangleCount, 1, 0, 0);
+        vkCmdEndRenderPass(cmd);
+        vk::timerMark(timer_, cmd, "draw");
+
+        // The render pass left the colour image in TRANSFER_SRC_OPTIMAL; rows are tightly packed.
+        VkBufferImageCopy region = {};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {width_, height_, 1};
+        vkCmdCopyImageToBuffer(cmd, color_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pixels_.buffer, 1,
+                               &region);
+        // Results are read by copies (staging) or by the host (mapped memory).
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                      VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+        vk::timerMark(timer_, cmd, "copy");
+    }
+
+    VkPipeline pipelineFor(Cull cull) {
+        std::size_t k = cull == Cull::Back ? 1 : 0;
+        if (!pipelines_[k])
+            pipelines_[k] = createDrawPipeline(ctx_, layout_.layout, renderPass_, vert_, frag_,
+                                               k ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE);
+        return pipelines_[k];
+    }
+
+    void resizeFrame(std::uint32_t width, std::uint32_t height) {
+        if (width == width_ && height == height_) return;
+        vkDeviceWaitIdle(ctx_.device);
+        destroyFrame();
+        createAttachment(color_, ctx_, kColorFormat,
+                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                         VK_IMAGE_ASPECT_COLOR_BIT, width, height);
+        createAttachment(depth_, ctx_, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                         VK_IMAGE_ASPECT_DEPTH_BIT, width, height);
+        vk::createBuffer(pixels_, ctx_, VkDeviceSize(width) * height * sizeof(glm::vec4),
+                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Device);
+        VkImageView views[2] = {color_.view, depth_.view};
+        VkFramebufferCreateInfo info = {VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+        info.renderPass = renderPass_;
+        info.attachmentCount = 2;
+        info.pAttachments = views;
+        info.width = width;
+        info.height = height;
+        info.layers = 1;
+        VK_CHECK(vkCreateFramebuffer(ctx_.device, &info, nullptr, &framebuffer_));
+        width_ = width;
+        height_ = height;
+    }
+
+    void destroyFrame() {
+        if (framebuffer_) vkDestroyFramebuffer(ctx_.device, framebuffer_, nullptr);
+        framebuffer_ = VK_NULL_HANDLE;
+        destroyAttachment(color_, ctx_);
+        destroyAttachment(depth_, ctx_);
+        vk::destroyBuffer(pixels_, ctx_);
+        width_ = height_ = 0;
+    }
+
+    void setLights(const FrameParams& f) {
+        std::vector<LightGpu> lights = makeLightsGpu(f);
+        std::size_t bytes = lights.size() * sizeof(LightGpu);
+        if (lights_.size < bytes) {
+            vkDeviceWaitIdle(ctx_.device);
+            vk::destroyBuffer(lights_, ctx_);
+            vk::createBuffer(lights_, ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            descriptorsDirty_ = true;
+        }
+        vk::uploadBuffer(ctx_, pool_, lights_, lights.data(), bytes);
+        lightBytes_ = bytes;
+    }
+
+    void writeDescriptors() {
+        std::array<const vk::Buffer*, kRasterBindings> b{};
+        b[kBindingFrame] = &frame_;
+        b[kBindingPositions] = &geometry_.positions;
+        b[kBindingNormals] = &geometry_.normals;
+        b[kBindingTriangles] = &geometry_.triangles;
+        b[kBindingItems] = &items_;
+        b[kBindingLights] = &lights_;
+        b[kBindingVertexOut] = &faceColor_; // unused here (see kRasterBindings)
+        b[kBindingFaceColor] = &faceColor_;
+        vk::writeDescriptors(ctx_, layout_, kBindingTypes, b);
+        descriptorsDirty_ = false;
+    }
+
+    void destroy() {
+        if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
+        destroyFrame();
+        for (vk::Buffer* b : {&frame_, &items_, &lights_, &faceColor_})
+            vk::destroyBuffer(*b, ctx_);
+        destroyGeometry(geometry_, ctx_);
+        vk::destroyTimer(timer_, ctx_);
+        for (VkPipeline& p : pipelines_) {
+            if (p) vkDestroyPipeline(ctx_.device, p, nullptr);
+            p = VK_NULL_HANDLE;
+        }
+        if (renderPass_) vkDestroyRenderPass(ctx_.device, renderPass_, nullptr);
+        if (vert_) vkDestroyShaderModule(ctx_.device, vert_, nullptr);
+        if (frag_) vkDestroyShaderModule(ctx_.device, frag_, nullptr);
+        renderPass_ = VK_NULL_HANDLE;
+        vert_ = frag_ = VK_NULL_HANDLE;
+        vk::destroyProgram(facets_, ctx_);
+        vk::destroyPipelineLayout(layout_, ctx_);
+        if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
+        pool_ = VK_NULL_HANDLE;
+    }
+
+    vk::Context& ctx_;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    vk::PipelineLayout layout_;
+    vk::Program facets_;
+    VkShaderModule vert_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
+    VkRenderPass renderPass_ = VK_NULL_HANDLE;
+    VkPipeline pipelines_[2] = {}; // cull none, cull back; created on first use
+    VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
+    Attachment color_, depth_;
+    vk::Timer timer_;
+    GpuGeometry geometry_;
+    vk::Buffer frame_, items_, lights_, faceColor_;
+    vk::Buffer pixels_; // the colour image copied out: width * height vec4, row 0 first
+    std::uint32_t width_ = 0, height_ = 0;
+    std::size_t lightBytes_ = 0;
+    bool descriptorsDirty_ = true;
+};
+
+} // namespace
+
+std::unique_ptr<BackendImpl> createRasterBackend(vk::Context& ctx) {
+    return std::make_unique<RasterBackend>(ctx);
+}
+
+} // namespace vkshade
