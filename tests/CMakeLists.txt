@@ -14,15 +14,65 @@ set(VKSHADE_TEST_ENV
   VKSHADE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   VKSHADE_CLI=$<TARGET_FILE:vkshade_cli>)
 
+# CPU-only tests: one ctest per test case.
 function(vkshade_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE vkshade_reference GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKSHADE_TEST_ENV}")
+  target_compile_definitions(${name} PRIVATE VKSHADE_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  # No Vulkan here: the source folder is compiled in, nothing else is needed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Tests on the Vulkan device: one ctest per binary, so one process creates the
+# instance once. LeakSanitizer's exit scan of lavapipe's huge mappings costs
+# ~30 s a process, so leak checking is off here (AddressSanitizer and UBSan
+# stay on); vkshade's own leaks are checked by test_leaks.
+function(vkshade_gpu_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vkshade_reference GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VKSHADE_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
 endfunction()
 
 vkshade_test(test_scene test_scene.cpp)
 vkshade_test(test_geometry test_geometry.cpp)
 vkshade_test(test_reference test_reference.cpp)
 vkshade_test(test_interpolation test_interpolation.cpp)
-vkshade_test(test_render test_render.cpp)
-target_compile_definitions(test_render PRIVATE VKSHADE_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+vkshade_test(test_bad_meshes test_bad_meshes.cpp)
+vkshade_gpu_test(test_render test_render.cpp)
+vkshade_gpu_test(test_cli test_cli.cpp)
+vkshade_gpu_test(test_cli_meshes test_cli_meshes.cpp)
+vkshade_gpu_test(test_robust test_robust.cpp)
+vkshade_gpu_test(test_embedding test_embedding.cpp)
+vkshade_gpu_test(test_backends test_backends.cpp)
+# `vkshade bench --quick --json` run by the test itself (VKSHADE_CLI), its records checked.
+vkshade_gpu_test(test_bench test_bench.cpp)
+target_link_libraries(test_bench PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_bench vkshade_cli)
+target_compile_definitions(test_bench PRIVATE VKSHADE_CLI_DEFAULT="$<TARGET_FILE:vkshade_cli>")
+
+# Install into a temporary prefix and build a separate project against it.
+set(VKSHADE_CONSUMER_FLAGS "")
+if(VKSHADE_SANITIZE)
+  set(VKSHADE_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DCXX_FLAGS=${VKSHADE_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_and_consume PROPERTIES ENVIRONMENT "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
+
+# Leak check of the renderer over 100 frames: LeakSanitizer on (slow exit scan,
+# one process), with the Vulkan stack's own process-lifetime allocations suppressed.
+add_executable(test_leaks test_leaks.cpp)
+target_link_libraries(test_leaks PRIVATE vkshade_reference GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_leaks PRIVATE VKSHADE_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+add_test(NAME test_leaks COMMAND test_leaks)
+set_tests_properties(test_leaks PROPERTIES ENVIRONMENT
+  "${VKSHADE_TEST_ENV};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+# The staging path (no mapped device memory), as on a discrete GPU.
+add_test(NAME test_render_staging COMMAND test_render)
+set_tests_properties(test_render_staging PROPERTIES ENVIRONMENT
+  "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0;VKSHADE_FORCE_STAGING=1")
