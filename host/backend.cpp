@@ -102,6 +102,21 @@ std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f) {
     return lights;
 }
 
+bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f,
+                  std::size_t& bytes) {
+    std::vector<gpu::LightGpu> data = makeLightsGpu(f);
+    bytes = data.size() * sizeof(gpu::LightGpu);
+    bool recreated = false;
+    if (lights.size < bytes) {
+        vkDeviceWaitIdle(ctx.device);
+        vk::destroyBuffer(lights, ctx);
+        vk::createBuffer(lights, ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        recreated = true;
+    }
+    vk::uploadBuffer(ctx, pool, lights, data.data(), bytes);
+    return recreated;
+}
+
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel) {
     const std::uint32_t limit = ctx.properties.limits.maxImageDimension2D;
     if (width <= 0 || height <= 0 || std::uint32_t(width) > limit || std::uint32_t(height) > limit)

@@ -30,6 +30,11 @@ gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std:
 std::vector<gpu::ItemGpu> makeItemsGpu(const FrameParams& f, std::uint32_t itemCount);
 std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f);
 
+// Uploads the frame's lights into `lights`, growing it when needed (after the
+// device is idle); bytes receives the size sent. True when the buffer was recreated.
+bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f,
+                  std::size_t& bytes);
+
 // Throws InputError when a width x height image is beyond the device's limits.
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel);
 

@@ -460,16 +460,7 @@ class RasterBackend final : public BackendImpl {
     }
 
     void setLights(const FrameParams& f) {
-        std::vector<LightGpu> lights = makeLightsGpu(f);
-        std::size_t bytes = lights.size() * sizeof(LightGpu);
-        if (lights_.size < bytes) {
-            vkDeviceWaitIdle(ctx_.device);
-            vk::destroyBuffer(lights_, ctx_);
-            vk::createBuffer(lights_, ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-            descriptorsDirty_ = true;
-        }
-        vk::uploadBuffer(ctx_, pool_, lights_, lights.data(), bytes);
-        lightBytes_ = bytes;
+        if (uploadLights(ctx_, pool_, lights_, f, lightBytes_)) descriptorsDirty_ = true;
     }
 
     void writeDescriptors() {
