@@ -16,6 +16,6 @@ void main() {
     ItemGpu m = items[tri.w];
     if (m.info.x != kShadingFlat) return;
     vec3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
-    vec3 N = safeNormalize(cross(p1 - p0, p2 - p0));
+    vec3 N = facetNormal(p0, p1, p2);
     faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
 }

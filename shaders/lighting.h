@@ -10,10 +10,29 @@
 #ifndef VKSHADE_LIGHTING_H
 #define VKSHADE_LIGHTING_H
 
-// normalize() that maps the zero vector to zero instead of NaN.
+// The direction of a vector with infinite components: the infinite ones.
+vec3 safeNormalizeInf(vec3 v) {
+    vec3 d = vec3(isinf(v.x) ? sign(v.x) : 0.0, isinf(v.y) ? sign(v.y) : 0.0, isinf(v.z) ? sign(v.z) : 0.0);
+    return d / length(d);
+}
+
+// normalize() that maps the zero vector to zero instead of NaN, and scales
+// first so that vectors around 1e30 (whose squared length overflows) keep
+// their direction.
 vec3 safeNormalize(vec3 v) {
-    float len = length(v);
-    return len > 0.0 ? v / len : vec3(0.0);
+    float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    if (!(m > 0.0) || isinf(m)) return m > 0.0 ? safeNormalizeInf(v) : vec3(0.0);
+    v /= m;
+    return v / length(v);
+}
+
+// The facet normal normalise(cross(p1 - p0, p2 - p0)), with the edges scaled
+// first so that the cross product of huge edges does not overflow.
+vec3 facetNormal(vec3 p0, vec3 p1, vec3 p2) {
+    vec3 e1 = p1 - p0, e2 = p2 - p0;
+    float m1 = max(max(abs(e1.x), abs(e1.y)), abs(e1.z)), m2 = max(max(abs(e2.x), abs(e2.y)), abs(e2.z));
+    if (!(m1 > 0.0) || !(m2 > 0.0)) return vec3(0.0);
+    return safeNormalize(cross(e1 / m1, e2 / m2));
 }
 
 vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
@@ -28,7 +47,10 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
             vec3 toLight = light.position.xyz - P;
             float d = length(toLight);
             L = safeNormalize(toLight);
-            f = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+            // Terms with a zero coefficient are left out, so that d = inf gives f = 1/c, not NaN.
+            float linear = light.attenuation.y != 0.0 ? light.attenuation.y * d : 0.0;
+            float quadratic = light.attenuation.z != 0.0 ? light.attenuation.z * d * d : 0.0;
+            f = 1.0 / (light.attenuation.x + linear + quadratic);
         }
         float NdotL = dot(N, L);
         if (NdotL > 0.0) {

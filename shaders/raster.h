@@ -67,6 +67,10 @@ bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
     p.n = 3;
     p.clip[0] = c0; p.clip[1] = c1; p.clip[2] = c2;
     p.bary[0] = vec3(1, 0, 0); p.bary[1] = vec3(0, 1, 0); p.bary[2] = vec3(0, 0, 1);
+    // A vertex whose clip coordinates overflowed float (world coordinates
+    // near FLT_MAX) has no position to rasterize: the triangle covers nothing.
+    if (any(isinf(c0)) || any(isinf(c1)) || any(isinf(c2)) || any(isnan(c0)) || any(isnan(c1)) || any(isnan(c2)))
+        return false;
     uint outside = 0u; // planes that need clipping
     for (int k = 0; k < 10; ++k) {
         float d0 = planeDistance(c0, k), d1 = planeDistance(c1, k), d2 = planeDistance(c2, k);
