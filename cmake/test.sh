@@ -9,3 +9,5 @@ bash cmake/deps.sh
 cmake --preset debug
 cmake --build --preset debug
 ctest --preset debug --output-on-failure --timeout 900
+# The libFuzzer targets (scene parser, mesh loading), briefly: cmake/fuzz.sh SECONDS runs them longer.
+bash cmake/fuzz.sh 60

@@ -35,6 +35,10 @@ glm::dvec3 unitFacetNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
     return n / len;
 }
 
+bool finite(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
 // Unit length, or zero where the direction is undefined.
 glm::vec3 normalisedOrZero(glm::dvec3 n) {
     double len = glm::length(n);
@@ -89,21 +93,42 @@ Geometry build(const Scene& scene, std::span<const Mesh* const> meshes) {
             anyAveraged = anyAveraged || !provided[pi];
         }
 
+        // World positions beyond float range (a huge scale times a far vertex)
+        // become zero and their triangles are dropped, so that every buffer
+        // the renderer sees is finite.
         const std::size_t objectFirst = g.positions.size();
         std::vector<glm::uvec3> objectTriangles;
+        std::vector<bool> inRange; // per object-local vertex
+        std::size_t outOfRange = 0;
+        auto usable = [&](glm::uvec3 t, std::size_t base) {
+            return inRange[base + t.x] && inRange[base + t.y] && inRange[base + t.z];
+        };
         for (const MeshPart& part : mesh.parts) {
             const std::size_t base = g.positions.size() - objectFirst;
             if (g.positions.size() + part.positions.size() > kMaxIndex)
                 throw InputError(name + ": too many vertices in the scene");
+            for (const glm::vec3& p : part.positions) {
+                const glm::vec3 w(m * glm::dvec4(p, 1.0));
+                const bool ok = finite(w);
+                inRange.push_back(ok);
+                g.positions.push_back(ok ? w : glm::vec3(0.0f));
+            }
             for (const glm::uvec3& t : part.triangles) {
                 if (t.x >= part.positions.size() || t.y >= part.positions.size() ||
                     t.z >= part.positions.size())
                     throw InputError(name + ": triangle index out of range");
+                if (!usable(t, base)) {
+                    ++outOfRange;
+                    continue;
+                }
                 if (anyAveraged) objectTriangles.push_back(t + glm::uvec3(static_cast<std::uint32_t>(base)));
             }
-            for (const glm::vec3& p : part.positions)
-                g.positions.push_back(glm::vec3(m * glm::dvec4(p, 1.0)));
         }
+        if (outOfRange > 0)
+            g.warnings.push_back(name + ": skipped " + std::to_string(outOfRange) +
+                                 (outOfRange == 1 ? " face" : " faces") +
+                                 " whose world coordinates overflow a float (object " + std::to_string(oi) +
+                                 "'s transform)");
         std::vector<glm::vec3> averaged;
         if (anyAveraged)
             averaged = averageNormals(std::span(g.positions).subspan(objectFirst), objectTriangles);
@@ -131,12 +156,13 @@ Geometry build(const Scene& scene, std::span<const Mesh* const> meshes) {
             if (g.triangles.size() + part.triangles.size() > kMaxIndex)
                 throw InputError(name + ": too many triangles in the scene");
             item.firstTriangle = static_cast<std::uint32_t>(g.triangles.size());
-            item.triangleCount = static_cast<std::uint32_t>(part.triangles.size());
 
             const auto itemIndex = static_cast<std::uint32_t>(g.items.size());
             const auto offset = static_cast<std::uint32_t>(base);
             for (const glm::uvec3& t : part.triangles)
-                g.triangles.emplace_back(t.x + offset, t.y + offset, t.z + offset, itemIndex);
+                if (usable(t, base - objectFirst))
+                    g.triangles.emplace_back(t.x + offset, t.y + offset, t.z + offset, itemIndex);
+            item.triangleCount = static_cast<std::uint32_t>(g.triangles.size() - item.firstTriangle);
             g.items.push_back(item);
             base += part.positions.size();
         }

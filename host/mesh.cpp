@@ -1,15 +1,25 @@
 #include "mesh.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
 #include <string>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <nlohmann/json.hpp>
 
 #include "error.h"
 
@@ -83,20 +93,441 @@ std::optional<Material> meshMaterial(const aiScene& scene, unsigned index) {
         std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) == 0)
         return std::nullopt;
     Material out;
-    // A field the file lacks (or gives as a non-finite value) keeps Material's default.
+    // A field the file lacks, or gives as a value a scene could not (non-finite
+    // or negative: pow(0, -n) is infinite), keeps Material's default.
     auto colour = [&](const char* key, unsigned type, unsigned idx, glm::vec3& field) {
         aiColor3D c;
         if (m.Get(key, type, idx, c) != AI_SUCCESS) return;
         glm::vec3 v(c.r, c.g, c.b);
-        if (finite(v)) field = v;
+        if (finite(v) && v.x >= 0.0f && v.y >= 0.0f && v.z >= 0.0f) field = v;
     };
     colour(AI_MATKEY_COLOR_AMBIENT, out.ka);
     colour(AI_MATKEY_COLOR_DIFFUSE, out.kd);
     colour(AI_MATKEY_COLOR_SPECULAR, out.ks);
     float shininess = 0.0f;
-    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess))
+    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) && shininess >= 0.0f)
         out.shininess = shininess;
     return out;
+}
+
+// ---------------------------------------------------------------------------
+// Declared sizes. assimp trusts the counts a file declares: the OFF and PLY
+// importers allocate (and loop over) them before reading any data, so a
+// 100-byte OFF declaring 4e9 vertices allocates tens of GB and a PLY face
+// list declaring 3e8 indices takes 5 GB and half a minute; the glTF importer
+// copies a node for every parent that lists it (26 levels of two references
+// to one child make 2^26 nodes) and recurses once per level (a chain of
+// 20,000 nodes overflows the stack). Before assimp sees a file, refuse what
+// its size cannot hold. Counts are parsed saturating, in 64 bits.
+
+constexpr std::uint64_t kSaturated = std::numeric_limits<std::uint64_t>::max();
+constexpr std::uint64_t kMaxCount = std::numeric_limits<std::uint32_t>::max(); // assimp's counts are 32-bit
+constexpr std::uint64_t kMaxGltfNodes = std::uint64_t(1) << 20; // after assimp copies shared nodes
+constexpr std::size_t kMaxGltfDepth = 1024;                     // assimp recurses once per level
+
+std::string lowercase(std::string s) {
+    for (char& c : s)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+bool isSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+std::uint64_t saturatingMulAdd(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+    if (b != 0 && a > (kSaturated - c) / b) return kSaturated;
+    return a * b + c;
+}
+
+// Leading decimal digits of s from pos (advanced past them); nullopt when none.
+std::optional<std::uint64_t> parseCount(std::string_view s, std::size_t& pos) {
+    std::size_t start = pos;
+    std::uint64_t v = 0;
+    while (pos < s.size() && s[pos] >= '0' && s[pos] <= '9')
+        v = saturatingMulAdd(v, 10, std::uint64_t(s[pos++] - '0'));
+    if (pos == start) return std::nullopt;
+    return v;
+}
+
+std::string fileTooSmall(const std::string& name, const std::string& declared, std::uint64_t bytes) {
+    return name + ": declares " + declared + ", more than its " + std::to_string(bytes) +
+           " bytes hold (truncated or corrupt)";
+}
+
+std::string readPrefix(const std::filesystem::path& file, std::size_t limit) {
+    std::ifstream in(file, std::ios::binary);
+    std::string s(limit, '\0');
+    in.read(s.data(), static_cast<std::streamsize>(limit));
+    s.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+    return s;
+}
+
+// At most how many lines assimp can read from text (LF, CRLF or CR endings).
+std::uint64_t lineCount(std::string_view text) {
+    const auto lf = std::count(text.begin(), text.end(), '\n');
+    const auto cr = std::count(text.begin(), text.end(), '\r');
+    return 1 + static_cast<std::uint64_t>(std::max(lf, cr));
+}
+
+// OFF ([ST][C][N][4][n]OFF, optional dimension, then vertex face edge counts;
+// '#' comments anywhere): every vertex and every face takes a line.
+void checkOff(std::string_view text, const std::string& name) {
+    const std::uint64_t fileSize = text.size();
+    std::size_t pos = 0;
+    auto next = [&] {
+        for (;;) {
+            while (pos < text.size() && isSpace(text[pos]))
+                ++pos;
+            if (pos >= text.size() || text[pos] != '#') return;
+            while (pos < text.size() && text[pos] != '\n')
+                ++pos;
+        }
+    };
+    next();
+    std::size_t keyword = pos;
+    while (keyword < text.size() && std::strchr("STCN4n", text[keyword]) && text[keyword] != '\0')
+        ++keyword;
+    const bool dimension = keyword > pos && text[keyword - 1] == 'n';
+    if (text.substr(keyword, 3) == "OFF") {
+        pos = keyword + 3;
+        next();
+        if (dimension) {
+            if (!parseCount(text, pos)) return;
+            next();
+        }
+    }
+    const auto vertices = parseCount(text, pos);
+    next();
+    const auto faces = parseCount(text, pos);
+    if (!vertices || !faces) return; // assimp reports the broken header
+    if (*vertices > kMaxCount || *faces > kMaxCount ||
+        *vertices + *faces > lineCount(text.substr(std::min<std::size_t>(pos, text.size()))))
+        throw InputError(fileTooSmall(name,
+                                      std::to_string(*vertices) + " vertices and " + std::to_string(*faces) +
+                                          " faces",
+                                      fileSize));
+}
+
+struct PlyProperty {
+    bool list = false;
+    int countType = -1; // index into kPlyTypes; -1: a type assimp does not know
+    int type = -1;
+};
+
+struct PlyElement {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<PlyProperty> properties;
+};
+
+struct PlyType {
+    const char* names[2];
+    int size;
+    bool isSigned, isFloat;
+};
+constexpr PlyType kPlyTypes[] = {
+    {{"char", "int8"}, 1, true, false},      {{"uchar", "uint8"}, 1, false, false},
+    {{"short", "int16"}, 2, true, false},    {{"ushort", "uint16"}, 2, false, false},
+    {{"int", "int32"}, 4, true, false},      {{"uint", "uint32"}, 4, false, false},
+    {{"float", "float32"}, 4, true, true},   {{"double", "float64"}, 8, true, true},
+};
+
+std::optional<int> plyType(std::string_view s) {
+    for (int i = 0; i < int(std::size(kPlyTypes)); ++i)
+        if (s == kPlyTypes[i].names[0] || s == kPlyTypes[i].names[1]) return i;
+    return std::nullopt;
+}
+
+std::vector<std::string_view> words(std::string_view line) {
+    std::vector<std::string_view> out;
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && isSpace(line[i]))
+            ++i;
+        std::size_t start = i;
+        while (i < line.size() && !isSpace(line[i]))
+            ++i;
+        if (i > start) out.push_back(line.substr(start, i - start));
+    }
+    return out;
+}
+
+// A list's length as assimp converts it to unsigned: negative and huge values saturate.
+std::uint64_t listLength(double v) {
+    if (!(v >= 0.0)) return kSaturated;
+    if (v >= 18446744073709549568.0) return kSaturated;
+    return static_cast<std::uint64_t>(v);
+}
+
+std::uint64_t binaryListLength(const unsigned char* p, int type, bool bigEndian) {
+    const PlyType& t = kPlyTypes[type];
+    unsigned char b[8];
+    for (int i = 0; i < t.size; ++i)
+        b[i] = bigEndian ? p[t.size - 1 - i] : p[i]; // to little-endian
+    std::uint64_t u = 0;
+    for (int i = t.size; i-- > 0;)
+        u = (u << 8) | b[i];
+    if (t.isFloat) {
+        if (t.size == 4) {
+            float f;
+            std::uint32_t u32 = static_cast<std::uint32_t>(u);
+            std::memcpy(&f, &u32, 4);
+            return listLength(f);
+        }
+        double d;
+        std::memcpy(&d, &u, 8);
+        return listLength(d);
+    }
+    if (t.isSigned && (u >> (8 * t.size - 1)) != 0) return kSaturated; // negative
+    return u;
+}
+
+// PLY: each ASCII element instance is one line (assimp reads line by line);
+// a binary instance takes its properties' bytes. A list may not declare more
+// values than its line has bytes (ASCII) or than the file has left (binary).
+void checkPly(std::string_view text, const std::string& name) {
+    const std::uint64_t fileSize = text.size();
+    std::vector<PlyElement> elements;
+    std::string format;
+    std::size_t pos = 0;
+    bool ended = false;
+    while (pos < text.size() && !ended) {
+        std::size_t eol = text.find('\n', pos);
+        if (eol == text.npos) eol = text.size();
+        const std::vector<std::string_view> w = words(text.substr(pos, eol - pos));
+        pos = std::min(eol + 1, text.size());
+        if (w.empty() || w[0] == "ply" || w[0] == "comment" || w[0] == "obj_info") continue;
+        if (w[0] == "end_header") {
+            ended = true;
+        } else if (w[0] == "format" && w.size() >= 2) {
+            format = std::string(w[1]);
+        } else if (w[0] == "element" && w.size() >= 3) {
+            std::size_t at = 0;
+            elements.push_back({std::string(w[1]), parseCount(w[2], at).value_or(0), {}});
+        } else if (w[0] == "property" && w.size() >= 2 && !elements.empty()) {
+            // assimp carries on past a type it does not know: so does this.
+            PlyProperty p;
+            if (w[1] == "list") {
+                p.list = true;
+                p.countType = w.size() >= 3 ? plyType(w[2]).value_or(-1) : -1;
+                p.type = w.size() >= 4 ? plyType(w[3]).value_or(-1) : -1;
+            } else {
+                p.type = plyType(w[1]).value_or(-1);
+            }
+            elements.back().properties.push_back(p);
+        }
+    }
+    // Without end_header, assimp 5.2's reader loops forever on some headers.
+    if (!ended) throw InputError(name + ": PLY header has no end_header line");
+    std::string declared; // "8 vertex and 6 face elements"
+    for (std::size_t i = 0; i < elements.size(); ++i)
+        declared += (i == 0 ? "" : i + 1 == elements.size() ? " and " : ", ") +
+                    std::to_string(elements[i].count) + " " + oneLine(elements[i].name);
+    declared += elements.size() == 1 && elements[0].count == 1 ? " element" : " elements";
+    auto tooSmall = [&] { throw InputError(fileTooSmall(name, declared, fileSize)); };
+    for (const PlyElement& e : elements)
+        if (e.count > kMaxCount) tooSmall();
+    const std::string_view data = text.substr(pos);
+    auto listTooLong = [&](const PlyElement& e, std::uint64_t i, std::uint64_t n) {
+        throw InputError(name + ": " + oneLine(e.name) + " " + std::to_string(i) + " declares a list of " +
+                         (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
+                         " values, more than the file holds");
+    };
+
+    if (format == "ascii") {
+        const std::uint64_t lines = lineCount(data);
+        std::uint64_t instances = 0;
+        for (const PlyElement& e : elements)
+            instances += e.count;
+        if (instances > lines) tooSmall();
+        std::size_t at = 0;
+        for (const PlyElement& e : elements) {
+            const bool hasList = std::any_of(e.properties.begin(), e.properties.end(),
+                                             [](const PlyProperty& p) { return p.list; });
+            for (std::uint64_t i = 0; i < e.count && at < data.size(); ++i) {
+                std::size_t eol = data.find('\n', at);
+                if (eol == data.npos) eol = data.size();
+                const std::string_view line = data.substr(at, eol - at);
+                at = eol + 1;
+                if (!hasList) continue;
+                const std::vector<std::string_view> w = words(line);
+                std::size_t k = 0;
+                for (const PlyProperty& p : e.properties) {
+                    if (k >= w.size()) break;
+                    if (!p.list) {
+                        ++k;
+                        continue;
+                    }
+                    const std::string token(w[k++]);
+                    const std::uint64_t n = listLength(std::strtod(token.c_str(), nullptr));
+                    if (n > line.size()) listTooLong(e, i, n);
+                    k += static_cast<std::size_t>(n);
+                }
+            }
+        }
+        return;
+    }
+    const bool bigEndian = format == "binary_big_endian";
+    if (!bigEndian && format != "binary_little_endian") { // whatever assimp makes of it, a byte each
+        std::uint64_t instances = 0;
+        for (const PlyElement& e : elements)
+            instances = std::min(instances + e.count, kSaturated / 2);
+        if (instances > data.size() + 1) tooSmall();
+        return;
+    }
+    // The bytes each instance of an element takes outside its lists, and
+    // whether its layout is known. Counts are checked as if an instance took
+    // at least a byte: assimp loops over them even when they take none.
+    auto fixedSize = [](const PlyElement& e, bool& hasList, bool& known) {
+        std::uint64_t fixed = 0;
+        hasList = false;
+        known = true;
+        for (const PlyProperty& p : e.properties) {
+            const int type = p.list ? p.countType : p.type;
+            fixed += type < 0 ? 0 : std::uint64_t(kPlyTypes[type].size);
+            hasList = hasList || p.list;
+            known = known && p.type >= 0 && (!p.list || p.countType >= 0);
+        }
+        return fixed;
+    };
+    std::uint64_t at = 0; // offset into data
+    for (std::size_t ei = 0; ei < elements.size(); ++ei) {
+        const PlyElement& e = elements[ei];
+        bool hasList = false, known = true;
+        const std::uint64_t fixed = fixedSize(e, hasList, known);
+        if (!known) { // where the next element starts is unknown: all that is left must fit
+            std::uint64_t least = 0;
+            for (std::size_t k = ei; k < elements.size(); ++k)
+                least = saturatingMulAdd(elements[k].count,
+                                         std::max<std::uint64_t>(fixedSize(elements[k], hasList, known), 1), least);
+            if (least > data.size() - at) tooSmall();
+            return;
+        }
+        if (saturatingMulAdd(e.count, std::max<std::uint64_t>(fixed, 1), 0) > data.size() - at) tooSmall();
+        if (!hasList) {
+            at += e.count * fixed;
+            continue;
+        }
+        for (std::uint64_t i = 0; i < e.count; ++i)
+            for (const PlyProperty& p : e.properties) {
+                const int size = kPlyTypes[p.list ? p.countType : p.type].size;
+                if (data.size() - at < std::uint64_t(size))
+                    throw InputError(name + ": ends inside " + oneLine(e.name) + " " + std::to_string(i) + " of " +
+                                     std::to_string(e.count));
+                if (!p.list) {
+                    at += std::uint64_t(size);
+                    continue;
+                }
+                const std::uint64_t n = binaryListLength(
+                    reinterpret_cast<const unsigned char*>(data.data() + at), p.countType, bigEndian);
+                at += std::uint64_t(size);
+                const std::uint64_t bytes = saturatingMulAdd(n, std::uint64_t(kPlyTypes[p.type].size), 0);
+                if (bytes > data.size() - at) listTooLong(e, i, n);
+                at += bytes;
+            }
+    }
+}
+
+// glTF 2.0: the number of nodes assimp makes (a node once per path from a
+// root) and the depth of the hierarchy. Cycles are left to assimp, which
+// reports them.
+void checkGltfNodes(const nlohmann::json& doc, const std::string& name) {
+    const auto nodes = doc.find("nodes");
+    if (nodes == doc.end() || !nodes->is_array()) return;
+    const std::size_t n = nodes->size();
+    std::vector<std::vector<std::size_t>> children(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const nlohmann::json& node = (*nodes)[i];
+        if (!node.is_object()) continue;
+        const auto c = node.find("children");
+        if (c == node.end() || !c->is_array()) continue;
+        for (const nlohmann::json& child : *c)
+            if (child.is_number_unsigned() && child.get<std::uint64_t>() < n)
+                children[i].push_back(child.get<std::size_t>());
+    }
+    // Iterative post-order DFS: expanded(v) = 1 + sum over children; height(v).
+    enum : unsigned char { kNew, kOpen, kDone };
+    std::vector<unsigned char> state(n, kNew);
+    std::vector<std::uint64_t> expanded(n, 1);
+    std::vector<std::size_t> height(n, 1);
+    for (std::size_t root = 0; root < n; ++root) {
+        if (state[root] != kNew) continue;
+        std::vector<std::pair<std::size_t, std::size_t>> stack{{root, 0}}; // (node, next child)
+        state[root] = kOpen;
+        while (!stack.empty()) {
+            auto& [v, next] = stack.back();
+            if (next < children[v].size()) {
+                const std::size_t c = children[v][next++];
+                if (state[c] == kOpen) return; // a cycle: assimp refuses it
+                if (state[c] == kNew) {
+                    state[c] = kOpen;
+                    stack.push_back({c, 0});
+                }
+                continue;
+            }
+            std::uint64_t total = 1;
+            std::size_t h = 1;
+            for (std::size_t c : children[v]) {
+                total = std::min(total + expanded[c], kSaturated / 2);
+                h = std::max(h, height[c] + 1);
+            }
+            expanded[v] = total;
+            height[v] = h;
+            state[v] = kDone;
+            if (total > kMaxGltfNodes)
+                throw InputError(name + ": its node hierarchy expands to more than " +
+                                 std::to_string(kMaxGltfNodes) + " nodes (nodes listed by several parents)");
+            if (h > kMaxGltfDepth)
+                throw InputError(name + ": its node hierarchy is deeper than " + std::to_string(kMaxGltfDepth) +
+                                 " levels");
+            stack.pop_back();
+        }
+    }
+}
+
+void checkGltf(std::string_view text, const std::string& name) {
+    std::string_view json = text;
+    if (text.substr(0, 4) == "glTF") { // GLB: 12-byte header, then the JSON chunk
+        if (text.size() < 20) return;
+        std::uint32_t length = 0;
+        std::memcpy(&length, text.data() + 12, 4);
+        if (text.substr(16, 4) != "JSON") return;
+        json = text.substr(20, std::min<std::size_t>(length, text.size() - 20));
+    }
+    const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    if (doc.is_object()) checkGltfNodes(doc, name);
+}
+
+// Which of the checked formats assimp will read the file as: by extension,
+// or, for an extension assimp does not know, by content as it then does.
+void checkDeclaredSizes(const std::filesystem::path& file, const std::string& name,
+                        const Assimp::Importer& importer) {
+    std::error_code ec;
+    const std::uint64_t size = std::filesystem::file_size(file, ec);
+    if (ec) return;
+    const std::string ext = lowercase(file.extension().string());
+    const bool known = !ext.empty() && importer.IsExtensionSupported(ext);
+    const std::string head = readPrefix(file, 4096);
+    std::string_view start = head;
+    while (!start.empty() && isSpace(start.front()))
+        start.remove_prefix(1);
+    auto whole = [&] { return readPrefix(file, static_cast<std::size_t>(size)); };
+
+    // assimp's OBJ and OFF readers take UTF-16 (with or without a byte-order
+    // mark) as text with NULs in it and report only "no meshes".
+    if ((ext == ".obj" || ext == ".off") &&
+        (head.starts_with("\xff\xfe") || head.starts_with("\xfe\xff") || head.find('\0') != head.npos))
+        throw InputError(name + ": is UTF-16 or binary, not text (" + lowercase(ext.substr(1)) +
+                         " files are ASCII or UTF-8)");
+
+    if (ext == ".ply" || (!known && head.starts_with("ply"))) {
+        if (head.starts_with("ply")) checkPly(whole(), name);
+    } else if (ext == ".gltf" || ext == ".glb" || (!known && (head.starts_with("glTF") || start.starts_with("{")))) {
+        checkGltf(whole(), name);
+    } else if (ext == ".off" || (!known && lowercase(std::string(start.substr(0, 8))).find("off") != std::string::npos)) {
+        checkOff(whole(), name);
+    }
 }
 
 } // namespace
@@ -106,8 +537,11 @@ Mesh loadMesh(const std::filesystem::path& file) {
     std::error_code ec;
     if (!std::filesystem::exists(file, ec)) throw InputError(name + ": no such file");
     if (std::filesystem::is_directory(file, ec)) throw InputError(name + ": is a directory");
+    // A FIFO or a device would block or never end.
+    if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
 
     Assimp::Importer importer;
+    checkDeclaredSizes(file, name, importer);
     const aiScene* scene = importer.ReadFile(name, kImportFlags);
     if (!scene) throw InputError(oneLine(name + ": " + importer.GetErrorString()));
 

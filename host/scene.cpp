@@ -69,6 +69,13 @@ std::string oneLine(std::string_view s) {
     return out;
 }
 
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
 std::string jsonQuoted(std::string_view s) {
     return Json(std::string(s)).dump(-1, ' ', false, Json::error_handler_t::replace);
 }
@@ -365,8 +372,10 @@ class SceneReader {
         if (const Json* u = find(v, "up")) c.up = nonZero(*u, p / "up");
         if (const Json* f = find(v, "fov_y")) {
             double d = number(*f, p / "fov_y");
-            if (!(d > 0.0 && d < 180.0)) fail(p / "fov_y", "must be in (0, 180) degrees, got " + f->dump());
             c.fovY = static_cast<float>(d);
+            // Checked as the float too: 1e-46 is > 0 but rounds to 0.
+            if (!(d > 0.0 && d < 180.0 && c.fovY > 0.0f && c.fovY < 180.0f))
+                fail(p / "fov_y", "must be in (0, 180) degrees, got " + f->dump());
         }
         // Compared as the floats the renderer uses; reported as written.
         double zNear = 0.1, zFar = 100.0;
@@ -394,6 +403,24 @@ class SceneReader {
             fail(p / "up", find(v, "up")
                                ? "must not be parallel to the view direction (target - eye)"
                                : "the default [0, 1, 0] is parallel to the view direction (target - eye)");
+        // The renderer's matrices are floats: an eye near FLT_MAX or a tiny
+        // fov_y overflows them. The projection is checked at the most extreme
+        // aspect ratio an image may have, and multiplied as the renderer does.
+        if (!finite(viewMatrix(c)))
+            fail(p / "eye", "too far from the origin: the view matrix overflows a float, got " +
+                                require(v, p, "eye").dump());
+        const Json* fovValue = find(v, "fov_y");
+        const std::string fovText = fovValue ? fovValue->dump() : numberText(c.fovY); // as written
+        const glm::mat4 projection = projectionMatrix(c, 1, kMaxImageSize);
+        if (!std::isfinite(projection[0][0]) || !std::isfinite(projection[1][1]))
+            fail(p / "fov_y", "too small: the projection overflows a float, got " + fovText);
+        if (!finite(projection))
+            fail(p / (farValue ? "far" : "near"),
+                 "near * far / (far - near) overflows a float (near " + numberText(zNear) + ", far " +
+                     numberText(zFar) + ")");
+        if (!finite(projection * viewMatrix(c)))
+            fail(p / "eye", "too far from the origin for fov_y " + fovText +
+                                ": the view-projection overflows a float");
         return c;
     }
 
@@ -435,6 +462,8 @@ class SceneReader {
             } else {
                 fail(ps, std::string("expected a number or an array of 3 numbers, got ") + typeName(*a));
             }
+            // Rotating a scale near FLT_MAX can round past it.
+            if (!finite(modelMatrix(t))) fail(ps, "too large: the model matrix overflows a float");
         }
         return t;
     }
@@ -501,16 +530,18 @@ glm::mat4 modelMatrix(const Transform& t) {
     return glm::scale(m, t.scale);
 }
 
+// Both in double, rounded once: in float, normalising a tiny `up` (1e-40)
+// underflows to NaN and near * far overflows for far planes near FLT_MAX.
 glm::mat4 viewMatrix(const Camera& c) {
-    return glm::lookAtRH(c.eye, c.target, c.up);
+    return glm::mat4(glm::lookAtRH(glm::dvec3(c.eye), glm::dvec3(c.target), glm::dvec3(c.up)));
 }
 
 glm::mat4 projectionMatrix(const Camera& c, int width, int height) {
-    glm::mat4 p = glm::perspectiveRH_ZO(
-        glm::radians(c.fovY), static_cast<float>(width) / static_cast<float>(height), c.zNear, c.zFar);
+    glm::dmat4 p = glm::perspectiveRH_ZO(glm::radians(double(c.fovY)), double(width) / double(height),
+                                         double(c.zNear), double(c.zFar));
     // Vulkan's clip-space y points down the image: flip it so world up is at the top.
-    p[1][1] *= -1.0f;
-    return p;
+    p[1][1] *= -1.0;
+    return glm::mat4(p);
 }
 
 const char* toString(Shading s) {

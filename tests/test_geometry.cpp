@@ -201,6 +201,31 @@ TEST(BuildGeometry, TransformsOffsetsAndItems) {
     EXPECT_TRUE(g.warnings.empty());
 }
 
+TEST(BuildGeometry, FacesBeyondFloatRangeAreDropped) {
+    // Scale 1e30 takes the vertex at x = 1e10 to 1e40: not a float.
+    Scene s = sceneWithObjects(1);
+    s.objects[0].transform.scale = glm::vec3(1e30f);
+    Mesh m;
+    m.parts.push_back(triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));
+    m.parts[0].positions.push_back({1e10f, 0, 0});
+    m.parts[0].triangles.push_back({0, 3, 2});
+    m.parts.push_back(triangle({1e10f, 0, 0}, {0, 1e10f, 0}, {0, 0, 1}));
+    Geometry g = buildGeometry(s, std::vector<Mesh>{m});
+    ASSERT_EQ(g.triangles.size(), 1u);
+    EXPECT_EQ(g.triangles[0], glm::uvec4(0, 1, 2, 0));
+    ASSERT_EQ(g.items.size(), 2u);
+    EXPECT_EQ(g.items[0].triangleCount, 1u);
+    EXPECT_EQ(g.items[1].firstTriangle, 1u);
+    EXPECT_EQ(g.items[1].triangleCount, 0u);
+    for (const glm::vec3& p : g.positions)
+        EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    expectNear(g.positions[1], {1e30f, 0, 0}, 1e24f);
+    expectNear(g.normals[0], {0, 0, 1}); // averaged over the triangle that stays
+    ASSERT_EQ(g.warnings.size(), 1u);
+    EXPECT_NE(g.warnings[0].find("skipped 2 faces whose world coordinates overflow a float"), std::string::npos)
+        << g.warnings[0];
+}
+
 TEST(BuildGeometry, AveragesWorldSpaceFacets) {
     // Non-uniform scale changes the facet normal; averaging happens after it.
     Scene s = sceneWithObjects(1);

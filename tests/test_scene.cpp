@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "error.h"
@@ -350,6 +352,41 @@ TEST(SceneErrors, Camera) {
     expectError(d.text(), "/camera/up", "the default [0, 1, 0] is parallel to the view direction");
     d.camera = R"("eye": [0, 5, 0], "target": [0, 0, 0], "up": [0, 0, -1])";
     EXPECT_NO_THROW(parseScene(d.text(), kFile));
+}
+
+// The renderer's matrices are floats: a scene whose camera overflows them is
+// refused; values that only overflowed float intermediates are accepted.
+TEST(SceneErrors, CameraMatricesStayFinite) {
+    // Above 0 as a double, 0 as a float.
+    expectError(withCamera(R"("fov_y": 1e-46)").text(), "/camera/fov_y", "must be in (0, 180) degrees");
+    expectError(withCamera(R"("fov_y": 1e-38)").text(), "/camera/fov_y",
+                "too small: the projection overflows a float");
+    Doc d;
+    d.camera = R"("eye": [3e38, -3e38, 3e38], "target": [0, 0, 0])";
+    expectError(d.text(), "/camera/eye", "too far from the origin: the view matrix overflows a float");
+    d.camera = R"("eye": [1e36, 0, 0], "target": [1e36, 0, -1], "fov_y": 1e-4)";
+    expectError(d.text(), "/camera/eye", "too far from the origin for fov_y 0.0001: the view-projection overflows");
+    expectError(withCamera(R"("near": 3e38, "far": 3.4e38)").text(), "/camera/far",
+                "near * far / (far - near) overflows a float (near 3e+38, far 3.4e+38)");
+
+    auto finite = [](const glm::mat4& m) {
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                if (!std::isfinite(m[c][r])) return false;
+        return true;
+    };
+    // A tiny up vector normalises in double (in float it underflowed to NaN).
+    Scene tiny = parseScene(withCamera(R"("up": [1e-40, 1e-41, 0])").text(), kFile);
+    EXPECT_TRUE(finite(viewMatrix(tiny.camera)));
+    Camera unit = tiny.camera;
+    unit.up = {1.0f, 0.1f, 0.0f};
+    const glm::mat4 a = viewMatrix(tiny.camera), b = viewMatrix(unit);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(a[c][r], b[c][r], 1e-5f) << c << " " << r;
+    // near * far overflowed a float; the projection does not.
+    Scene far = parseScene(withCamera(R"("near": 1e30, "far": 1e31)").text(), kFile);
+    EXPECT_TRUE(finite(projectionMatrix(far.camera, far.width, far.height)));
 }
 
 TEST(SceneErrors, Enums) {

@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""Writes the broken meshes of tests/data/bad/ (test_bad_meshes, test_cli_meshes).
+
+Each file is broken in one way that a mesh loader must survive: empty or
+truncated files, UTF-16 text, headers that declare absurd counts, indices out
+of range, NaN and infinite coordinates, points and lines only, garbage bytes,
+and glTF node graphs that explode or nest too deep. Run from anywhere:
+    python3 tests/data/bad/make_bad.py
+"""
+import base64
+import json
+import os
+import random
+import struct
+
+here = os.path.dirname(os.path.abspath(__file__))
+
+
+def write(name, data):
+    with open(os.path.join(here, name), "wb") as f:
+        f.write(data.encode() if isinstance(data, str) else data)
+
+
+TRI_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+CUBE_OFF = ("OFF\n8 6 0\n-1 -1 1\n1 -1 1\n-1 1 1\n1 1 1\n-1 1 -1\n1 1 -1\n-1 -1 -1\n1 -1 -1\n"
+            "4 0 1 3 2\n4 2 3 5 4\n4 4 5 7 6\n4 6 7 1 0\n4 1 7 5 3\n4 6 0 2 4\n")
+PLY_HEAD = ("ply\nformat {fmt} 1.0\nelement vertex {v}\nproperty float x\nproperty float y\n"
+            "property float z\nelement face {f}\nproperty list {ct} int vertex_indices\nend_header\n")
+
+
+def ply_head(v, f, fmt="ascii", ct="uchar"):
+    text = PLY_HEAD.format(v=v, f=f, fmt=fmt, ct=ct)
+    return text if fmt == "ascii" else text.encode()
+
+
+def stl_binary(facets, count=None):
+    out = b"\0" * 80 + struct.pack("<I", len(facets) if count is None else count)
+    for n, a, b, c in facets:
+        out += struct.pack("<12fH", *n, *a, *b, *c, 0)
+    return out
+
+
+def gltf(nodes, scene_nodes=(0,)):
+    buf = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    return json.dumps({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": list(scene_nodes)}],
+        "nodes": nodes, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": len(buf),
+                     "uri": "data:application/octet-stream;base64," + base64.b64encode(buf).decode()}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(buf)}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0]}]})
+
+
+# Empty and truncated.
+for ext in ("obj", "off", "ply", "stl", "gltf"):
+    write("empty." + ext, b"")
+write("truncated.obj", TRI_OBJ + "v 1 1 0\nf 2 4")  # cut inside the second face: a line, no triangle
+write("truncated.off", CUBE_OFF[:70])
+write("truncated.ply", ply_head(4, 2) + "0 0 0\n1 0 0\n0 1")
+write("truncated_binary.ply",
+      ply_head(4, 2, "binary_little_endian") + struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0))
+tri = ((0, 0, 1), (0, 0, 0), (1, 0, 0), (0, 1, 0))
+write("truncated_binary.stl", stl_binary([tri, tri], count=12))
+write("truncated_ascii.stl", "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0")
+
+# UTF-16 text.
+write("utf16_bom.obj", TRI_OBJ.encode("utf-16"))
+write("utf16_nobom.obj", TRI_OBJ.encode("utf-16-le"))
+
+# Absurd declared counts: the file holds a triangle, the header claims billions.
+write("huge_vertices.off", "OFF\n4000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("huge_faces.off", "OFF\n3 4000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("huge_64bit.off", "OFF\n353535235358 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("huge_vertices.ply", ply_head(4000000000, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("huge_faces_binary.ply", ply_head(3, 300000000, "binary_little_endian") +
+      struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<B3i", 3, 0, 1, 2))
+write("huge_list.ply", ply_head(3, 1, ct="uint") + "0 0 0\n1 0 0\n0 1 0\n300000000 0 1 2\n")
+write("huge_list_binary.ply", ply_head(3, 1, "binary_little_endian", "uint") +
+      struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<I3i", 300000000, 0, 1, 2))
+write("negative_list.ply", ply_head(3, 1, ct="int") + "0 0 0\n1 0 0\n0 1 0\n-1 0 1 2\n")
+write("huge_count.stl", stl_binary([tri], count=0xFFFFFFFF))
+
+# Indices out of range.
+write("index_range.obj", TRI_OBJ + "f 1 2 99\n")
+write("index_negative.obj", TRI_OBJ + "f -1 -2 -9\n")
+write("index_zero.obj", TRI_OBJ + "f 0 1 2\n")
+write("index_range.ply", ply_head(3, 2) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 7\n")
+write("index_range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 7\n")
+
+# NaN and infinite coordinates: the faces that use them are dropped.
+write("nan.obj", TRI_OBJ + "v nan 0 0\nf 1 2 4\n")
+write("inf.obj", TRI_OBJ + "v inf 0 0\nv 0 -inf 0\nv 1e39 0 0\nf 1 2 4\nf 1 5 2\nf 6 1 2\n")
+write("nan.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\nnan 1 1\n3 0 1 2\n3 0 1 3\n")
+write("nan_binary.ply", ply_head(4, 2, "binary_little_endian") +
+      struct.pack("<12f", 0, 0, 0, 1, 0, 0, 0, 1, 0, float("nan"), float("inf"), 0) +
+      struct.pack("<B3i", 3, 0, 1, 2) + struct.pack("<B3i", 3, 0, 1, 3))
+write("nan_binary.stl", stl_binary([tri, ((0, 0, 1), (0, 0, 0), (float("nan"), 0, 0), (0, 1, 0))]))
+write("all_nan.obj", "v nan 0 0\nv 1 nan 0\nv 0 1 inf\nf 1 2 3\n")
+
+# Points and lines only.
+write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 2 3\n")
+write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\nl 3 1\n")
+write("lines.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n2 1 2\n")
+write("points_lines.ply", ply_head(3, 2) + "0 0 0\n1 0 0\n0 1 0\n1 0\n2 1 2\n")
+write("vertices_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n")
+
+# Garbage bytes under a mesh extension (fixed seed: the same bytes every run).
+rng = random.Random(1337)
+write("garbage.ply", bytes(rng.randrange(256) for _ in range(4096)))
+write("garbage_header.ply", b"ply\n" + bytes(rng.randrange(256) for _ in range(4096)))
+write("garbage.obj", bytes(rng.randrange(256) for _ in range(4096)))
+write("garbage.stl", bytes(rng.randrange(256) for _ in range(4096)))
+write("garbage.gltf", bytes(rng.randrange(256) for _ in range(4096)))
+
+# glTF node graphs.
+write("gltf_deep.gltf", gltf([{"children": [i + 1]} for i in range(5000)] + [{"mesh": 0}]))
+write("gltf_shared.gltf", gltf([{"children": [i + 1, i + 1]} for i in range(26)] + [{"mesh": 0}]))
+write("gltf_cycle.gltf", gltf([{"mesh": 0, "children": [1]}, {"children": [0]}]))
+write("gltf_bad_accessor.gltf", gltf([{"mesh": 0}]).replace('"count": 3', '"count": 4000000000'))
+# A buffer that names a device: assimp must not read /dev/zero for a terabyte.
+write("gltf_dev_zero.gltf", json.dumps({
+    "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "buffers": [{"byteLength": 1000000000000, "uri": "/dev/zero"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}]}))

@@ -1,0 +1,263 @@
+// Broken meshes: tests/data/bad/ (written by make_bad.py) and assimp's own
+// invalid models (Debian's assimp-testmodels). Per file, loadMesh either
+// throws an InputError that names the file and the problem on one line, or
+// returns a usable mesh (finite positions, indices in range) -- never a
+// crash, a hang, a few gigabytes, or a non-finite coordinate. No GPU.
+#include <chrono>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "error.h"
+#include "geometry.h"
+#include "mesh.h"
+#include "scene.h"
+
+// assimp (not instrumented, not vkshade's) leaks on some error paths, e.g. the
+// ASCII STL reader on a truncated number; vkshade's own leaks still count.
+extern "C" const char* __lsan_default_suppressions() {
+    return "leak:libassimp.so\n";
+}
+
+namespace vkshade {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Generous for a sanitizer build on a shared machine; assimp took 30-60 s and
+// 3-11 GB on these files before vkshade checked the declared sizes.
+constexpr double kMaxSeconds = 10.0;
+constexpr long kMaxGrowthKiB = 1024 * 1024; // peak RSS growth over the whole run
+
+fs::path sourceDir() {
+    if (const char* s = std::getenv("VKSHADE_SOURCE_DIR")) return s;
+    return VKSHADE_SOURCE_DIR_DEFAULT;
+}
+
+fs::path bad(const std::string& name) {
+    return sourceDir() / "tests" / "data" / "bad" / name;
+}
+
+long peakRssKiB() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss;
+}
+
+const long kBaselineKiB = peakRssKiB();
+
+bool finite(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// What loading a file did: the mesh, or the InputError's message.
+struct Outcome {
+    bool loaded = false;
+    Mesh mesh;
+    std::string error;
+};
+
+// Loads file under the time and memory limits; any exception other than
+// InputError fails the test.
+Outcome load(const fs::path& file) {
+    Outcome o;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        o.mesh = loadMesh(file);
+        o.loaded = true;
+    } catch (const InputError& e) {
+        o.error = e.what();
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << file << ": not an InputError: " << e.what();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, kMaxSeconds) << file;
+    EXPECT_LT(peakRssKiB() - kBaselineKiB, kMaxGrowthKiB) << file << ": peak memory grew by "
+                                                          << (peakRssKiB() - kBaselineKiB) / 1024 << " MiB";
+    return o;
+}
+
+// A loaded mesh is usable: finite positions, indices in range, no empty
+// parts, and world geometry with finite unit-or-zero normals.
+void expectUsable(const Mesh& m, const fs::path& file) {
+    std::size_t triangles = 0;
+    for (const MeshPart& part : m.parts) {
+        EXPECT_FALSE(part.triangles.empty()) << file;
+        EXPECT_TRUE(part.normals.empty() || part.normals.size() == part.positions.size()) << file;
+        for (const glm::vec3& p : part.positions)
+            ASSERT_TRUE(finite(p)) << file << ": non-finite position";
+        for (const glm::uvec3& t : part.triangles)
+            ASSERT_TRUE(t.x < part.positions.size() && t.y < part.positions.size() && t.z < part.positions.size())
+                << file << ": index out of range";
+        triangles += part.triangles.size();
+    }
+    EXPECT_GT(triangles, 0u) << file;
+
+    Scene scene;
+    scene.width = scene.height = 16;
+    scene.objects.resize(1);
+    scene.objects[0].mesh = file;
+    const Geometry g = buildGeometry(scene, std::vector<Mesh>{m});
+    for (const glm::vec3& p : g.positions)
+        EXPECT_TRUE(finite(p)) << file;
+    for (const glm::vec3& n : g.normals) {
+        ASSERT_TRUE(finite(n)) << file;
+        const float len = glm::length(n);
+        EXPECT_TRUE(len == 0.0f || std::abs(len - 1.0f) < 1e-4f) << file << ": |n| = " << len;
+    }
+}
+
+// The message is one line, starts with the file's name and says more than that.
+void expectNamesTheFile(const std::string& error, const fs::path& file) {
+    const std::string prefix = file.string() + ": ";
+    EXPECT_EQ(error.rfind(prefix, 0), 0u) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_GE(error.size(), prefix.size() + 10) << "not specific: " << error;
+    EXPECT_EQ(error.find("bad_alloc"), std::string::npos) << "not specific: " << error;
+}
+
+struct BadMesh {
+    const char* file;
+    const char* error;      // a part of the InputError's message; nullptr: the file loads
+    std::size_t skipped = 0; // faces a loading file must report as skipped
+};
+
+// gtest prints the parameter into the test's name: the file, not its bytes
+// (pointers, which differ from run to run and break ctest's discovery).
+void PrintTo(const BadMesh& m, std::ostream* os) {
+    *os << m.file;
+}
+
+class BadMeshes : public ::testing::TestWithParam<BadMesh> {};
+
+TEST_P(BadMeshes, InputErrorOrUsableMesh) {
+    const BadMesh& c = GetParam();
+    const fs::path file = bad(c.file);
+    ASSERT_TRUE(fs::exists(file)) << file << " (run tests/data/bad/make_bad.py)";
+    Outcome o = load(file);
+    if (c.error) {
+        ASSERT_FALSE(o.loaded) << file << " loaded; expected an InputError with \"" << c.error << "\"";
+        expectNamesTheFile(o.error, file);
+        EXPECT_NE(o.error.find(c.error), std::string::npos) << o.error;
+    } else {
+        ASSERT_TRUE(o.loaded) << o.error;
+        EXPECT_GE(o.mesh.skippedFaces, c.skipped) << file;
+        expectUsable(o.mesh, file);
+    }
+}
+
+const char* const kDeclaresMore = "bytes hold (truncated or corrupt)";
+
+const std::vector<BadMesh>& badMeshes() {
+    static const std::vector<BadMesh> cases = {
+        // Empty and truncated.
+        BadMesh{"empty.obj", "too small"}, BadMesh{"empty.off", "empty"}, BadMesh{"empty.ply", "empty"},
+        BadMesh{"empty.stl", "empty"}, BadMesh{"empty.gltf", "No suitable reader"},
+        BadMesh{"truncated.obj", "LINE"},
+        BadMesh{"truncated.off", "declares 8 vertices and 6 faces"},
+        BadMesh{"truncated.ply", "declares 4 vertex and 2 face elements"},
+        BadMesh{"truncated_binary.ply", "declares 4 vertex and 2 face elements"},
+        BadMesh{"truncated_binary.stl", "STL"}, BadMesh{"truncated_ascii.stl", "real number"},
+        // UTF-16.
+        BadMesh{"utf16_bom.obj", "UTF-16"}, BadMesh{"utf16_nobom.obj", "UTF-16"},
+        // Absurd declared counts: refused before assimp allocates them.
+        BadMesh{"huge_vertices.off", kDeclaresMore}, BadMesh{"huge_faces.off", kDeclaresMore},
+        BadMesh{"huge_64bit.off", "declares 353535235358 vertices"},
+        BadMesh{"huge_vertices.ply", "declares 4000000000 vertex"},
+        BadMesh{"huge_faces_binary.ply", "300000000 face elements"},
+        BadMesh{"huge_list.ply", "face 0 declares a list of 300000000 values"},
+        BadMesh{"huge_list_binary.ply", "face 0 declares a list of 300000000 values"},
+        BadMesh{"negative_list.ply", "a negative or huge number of values"},
+        BadMesh{"huge_count.stl", "STL"},
+        // Indices out of range. assimp's OFF reader clamps them to the last vertex.
+        BadMesh{"index_range.obj", "index out of range"}, BadMesh{"index_negative.obj", "index out of range"},
+        BadMesh{"index_zero.obj", "Invalid face index"}, BadMesh{"index_range.ply", "out of range"},
+        BadMesh{"index_range.off", nullptr, 0},
+        // Non-finite coordinates: their faces are dropped.
+        BadMesh{"nan.obj", nullptr, 1}, BadMesh{"inf.obj", nullptr, 3}, BadMesh{"nan.off", nullptr, 1},
+        BadMesh{"nan_binary.ply", nullptr, 1}, BadMesh{"nan_binary.stl", nullptr, 1},
+        BadMesh{"all_nan.obj", "no triangles"},
+        // Points and lines only.
+        BadMesh{"points.obj", "no triangles"}, BadMesh{"lines.obj", "no triangles"},
+        BadMesh{"lines.off", "no triangles"}, BadMesh{"points_lines.ply", "no triangles"},
+        BadMesh{"vertices_only.obj", "no faces"},
+        // Garbage.
+        BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage_header.ply", "no end_header line"},
+        BadMesh{"garbage.obj", "not text"}, BadMesh{"garbage.stl", "STL"},
+        BadMesh{"garbage.gltf", "No suitable reader"},
+        // glTF node graphs and buffers.
+        BadMesh{"gltf_deep.gltf", "deeper than 1024 levels"},
+        BadMesh{"gltf_shared.gltf", "expands to more than 1048576 nodes"},
+        BadMesh{"gltf_cycle.gltf", "recursive"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
+        BadMesh{"gltf_dev_zero.gltf", "/dev/zero"},
+    };
+    return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Data, BadMeshes, ::testing::ValuesIn(badMeshes()),
+    [](const auto& info) {
+        std::string n = info.param.file;
+        for (char& ch : n)
+            if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+        return n;
+    });
+
+// Every mesh in tests/data/bad/ is in the table above.
+TEST(BadMeshesData, EveryFileIsListed) {
+    std::set<std::string> listed;
+    for (const BadMesh& c : badMeshes())
+        listed.insert(c.file);
+    int files = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(bad(""))) {
+        const std::string name = e.path().filename().string();
+        if (name == "make_bad.py") continue;
+        ++files;
+        EXPECT_TRUE(listed.count(name)) << name << " is not in the table";
+    }
+    EXPECT_EQ(files, int(listed.size()));
+}
+
+// assimp's own broken models: whatever the format, an InputError naming the
+// file or a usable mesh.
+TEST(AssimpInvalidModels, InputErrorOrUsableMesh) {
+    const fs::path dir = "/usr/share/assimp/models/invalid";
+    if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is absent (Debian package assimp-testmodels)";
+    int files = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+        if (!e.is_regular_file() || e.path().filename() == "readme.txt") continue;
+        ++files;
+        Outcome o = load(e.path());
+        if (o.loaded) {
+            expectUsable(o.mesh, e.path());
+        } else {
+            expectNamesTheFile(o.error, e.path());
+        }
+    }
+    EXPECT_GT(files, 5);
+}
+
+// A FIFO would block assimp's read forever: refused as not a regular file.
+TEST(BadMeshesSpecial, FifoIsRefused) {
+    const fs::path fifo = fs::temp_directory_path() / ("vkshade-fifo-" + std::to_string(::getpid()) + ".obj");
+    fs::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    Outcome o = load(fifo);
+    fs::remove(fifo);
+    ASSERT_FALSE(o.loaded);
+    expectNamesTheFile(o.error, fifo);
+    EXPECT_NE(o.error.find("not a regular file"), std::string::npos) << o.error;
+}
+
+} // namespace
+} // namespace vkshade
