@@ -174,9 +174,9 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
         EXPECT_LE(r.value("geometry_bytes", 0.0), r.value("device_bytes", 0.0));
         EXPECT_NEAR(r.value("intermediate_bytes_per_triangle", 0.0),
                     r.value("intermediate_bytes", 0.0) / triangles, 1e-6);
-        if (backend == "compute") {
-            EXPECT_TRUE(positive(r.value("work_items", json())));
-        }
+        // Work items count large triangles' tiles: zero when every triangle is
+        // small enough for setup to rasterize in place, never negative.
+        EXPECT_TRUE(r.value("work_items", json()).is_number_unsigned()) << r.value("work_items", json());
 
         expectFigure(field(r, "frame_ms"), "frame_ms");
         expectFigure(field(r, "wall_ms"), "wall_ms");
