@@ -28,8 +28,9 @@ namespace vkshade {
 namespace {
 
 // No normal generation, smoothing, vertex joining or degenerate removal:
-// vkshade averages normals itself (spec "Normals") and keeps every face.
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+// vkshade averages normals itself (spec "Normals") and keeps every face. The
+// file is read and validated first, then triangulated (see loadMesh).
+constexpr unsigned kTriangulate = aiProcess_Triangulate;
 
 std::string oneLine(std::string s) {
     for (char& c : s)
@@ -299,8 +300,9 @@ void checkPly(std::string_view text, const std::string& name) {
         pos = std::min(eol + 1, text.size());
         if (w.empty() || w[0] == "ply" || w[0] == "comment" || w[0] == "obj_info") continue;
         if (w[0] == "end_header") {
-            ended = true;
+            ended = eol < text.size(); // assimp never reads a last line without its newline
         } else if (w[0] == "format" && w.size() >= 2) {
+            if (!format.empty()) throw InputError(name + ": PLY header has more than one format line");
             format = std::string(w[1]);
         } else if (w[0] == "element" && w.size() >= 3) {
             std::size_t at = 0;
@@ -318,7 +320,7 @@ void checkPly(std::string_view text, const std::string& name) {
             elements.back().properties.push_back(p);
         }
     }
-    // Without end_header, assimp 5.2's reader loops forever on some headers.
+    // Without end_header (and its newline), assimp 5.2's reader loops forever.
     if (!ended) throw InputError(name + ": PLY header has no end_header line");
     std::string declared; // "8 vertex and 6 face elements"
     for (std::size_t i = 0; i < elements.size(); ++i)
@@ -499,15 +501,16 @@ void checkGltf(std::string_view text, const std::string& name) {
     if (doc.is_object()) checkGltfNodes(doc, name);
 }
 
-// Which of the checked formats assimp will read the file as: by extension,
-// or, for an extension assimp does not know, by content as it then does.
-void checkDeclaredSizes(const std::filesystem::path& file, const std::string& name,
-                        const Assimp::Importer& importer) {
+// Which checks apply. assimp picks the importer by extension only when one
+// importer alone claims it (.obj, .off, .ply, .stl); otherwise (.gltf is
+// claimed by two, an unknown extension by none) it asks every importer
+// whether it can read the content: a file that starts with "ply" is read as
+// PLY, one with "off" near its start may be read as OFF.
+void checkDeclaredSizes(const std::filesystem::path& file, const std::string& name) {
     std::error_code ec;
     const std::uint64_t size = std::filesystem::file_size(file, ec);
     if (ec) return;
     const std::string ext = lowercase(file.extension().string());
-    const bool known = !ext.empty() && importer.IsExtensionSupported(ext);
     const std::string head = readPrefix(file, 4096);
     std::string_view start = head;
     while (!start.empty() && isSpace(start.front()))
@@ -521,13 +524,14 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
         throw InputError(name + ": is UTF-16 or binary, not text (" + lowercase(ext.substr(1)) +
                          " files are ASCII or UTF-8)");
 
-    if (ext == ".ply" || (!known && head.starts_with("ply"))) {
-        if (head.starts_with("ply")) checkPly(whole(), name);
-    } else if (ext == ".gltf" || ext == ".glb" || (!known && (head.starts_with("glTF") || start.starts_with("{")))) {
+    const bool byExtension = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+    const bool ply = byExtension ? ext == ".ply" : head.starts_with("ply");
+    const bool off = byExtension ? ext == ".off"
+                                 : lowercase(head.substr(0, 200)).find("off") != std::string::npos;
+    if (!ply && !off && (ext == ".gltf" || ext == ".glb" || start.starts_with("{") || head.starts_with("glTF")))
         checkGltf(whole(), name);
-    } else if (ext == ".off" || (!known && lowercase(std::string(start.substr(0, 8))).find("off") != std::string::npos)) {
-        checkOff(whole(), name);
-    }
+    if (ply && head.starts_with("ply")) checkPly(whole(), name);
+    if (off) checkOff(whole(), name);
 }
 
 } // namespace
@@ -541,8 +545,27 @@ Mesh loadMesh(const std::filesystem::path& file) {
     if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
 
     Assimp::Importer importer;
-    checkDeclaredSizes(file, name, importer);
-    const aiScene* scene = importer.ReadFile(name, kImportFlags);
+    checkDeclaredSizes(file, name);
+    const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+    if (!scene) throw InputError(oneLine(name + ": " + importer.GetErrorString()));
+    // assimp 5.2's triangulation asserts, aborting the process, when a mesh's
+    // mPrimitiveTypes claims polygons that its faces do not have (as some
+    // malformed PLY files make it), or is 0 because every face is empty: the
+    // flags are set from the faces first, an empty face counting as a point
+    // (it is skipped like one below).
+    for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
+        aiMesh& am = *scene->mMeshes[mi]; // the importer's scene, not yet post-processed
+        unsigned types = 0;
+        for (unsigned f = 0; f < am.mNumFaces; ++f) {
+            const unsigned n = am.mFaces[f].mNumIndices;
+            types |= n <= 1   ? aiPrimitiveType_POINT
+                     : n == 2 ? aiPrimitiveType_LINE
+                     : n == 3 ? aiPrimitiveType_TRIANGLE
+                              : aiPrimitiveType_POLYGON;
+        }
+        am.mPrimitiveTypes = types;
+    }
+    scene = importer.ApplyPostProcessing(kTriangulate);
     if (!scene) throw InputError(oneLine(name + ": " + importer.GetErrorString()));
 
     const std::vector<glm::dmat4> transforms = meshTransforms(*scene);

@@ -179,6 +179,11 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"huge_list_binary.ply", "face 0 declares a list of 300000000 values"},
         BadMesh{"negative_list.ply", "a negative or huge number of values"},
         BadMesh{"huge_count.stl", "STL"},
+        // A face without indices (assimp's triangulation aborted the process) is skipped.
+        BadMesh{"empty_face.ply", nullptr, 1}, BadMesh{"empty_face_binary.ply", "no triangles"},
+        // PLY headers that made assimp loop forever.
+        BadMesh{"no_end_header.ply", "no end_header line"}, BadMesh{"end_header_at_eof.ply", "no end_header line"},
+        BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "no end_header line"},
         // Indices out of range. assimp's OFF reader clamps them to the last vertex.
         BadMesh{"index_range.obj", "index out of range"}, BadMesh{"index_negative.obj", "index out of range"},
         BadMesh{"index_zero.obj", "Invalid face index"}, BadMesh{"index_range.ply", "out of range"},

@@ -124,6 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadMesh{"huge_64bit.off", "declares 353535235358 vertices"},
                       BadMesh{"huge_vertices.ply", "declares 4000000000 vertex"},
                       BadMesh{"huge_list_binary.ply", "list of 300000000 values"},
+                      BadMesh{"empty_face_binary.ply", "no triangles"},
+                      BadMesh{"end_header_at_eof.ply", "no end_header line"},
                       BadMesh{"index_range.obj", "index out of range"}, BadMesh{"all_nan.obj", "no triangles"},
                       BadMesh{"points.obj", "no triangles"}, BadMesh{"lines.off", "no triangles"},
                       BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage.obj", "not text"},

@@ -81,6 +81,19 @@ write("huge_list_binary.ply", ply_head(3, 1, "binary_little_endian", "uint") +
 write("negative_list.ply", ply_head(3, 1, ct="int") + "0 0 0\n1 0 0\n0 1 0\n-1 0 1 2\n")
 write("huge_count.stl", stl_binary([tri], count=0xFFFFFFFF))
 
+# A face without indices: assimp's triangulation asserted (aborting the process) on it.
+write("empty_face.ply", ply_head(3, 2) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n")
+write("empty_face_binary.ply", ply_head(3, 1, "binary_little_endian") +
+      struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<B", 0))
+
+# PLY headers that make assimp loop forever: no end_header, or no newline after it;
+# PLY content under a .gltf name (assimp picks the reader by content there).
+write("no_end_header.ply", ply_head(3, 1).replace("end_header\n", "") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("end_header_at_eof.ply", ply_head(3, 1)[:-1])
+write("two_formats.ply", ply_head(3, 1).replace("format ascii 1.0\n", "format ascii 1.0\nformat binary_little_endian 1.0\n")
+      + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("ply_named.gltf", ply_head(4000000000, 1).replace("end_header\n", ""))
+
 # Indices out of range.
 write("index_range.obj", TRI_OBJ + "f 1 2 99\n")
 write("index_negative.obj", TRI_OBJ + "f -1 -2 -9\n")
