@@ -9,12 +9,24 @@
 # assimp's per-file 16 MiB buffers 100x slower), then every input in it is
 # replayed through fuzz_mesh (ASan + UBSan).
 #   bash cmake/fuzz.sh [SECONDS]
+#   bash cmake/fuzz.sh --ci   # what the test command runs: a fixed seed and a
+#                             # fixed number of runs (about a minute each), so
+#                             # the result is the same on every run of a commit
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-case "$seconds" in
-  ''|*[!0-9]*) echo "usage: $0 [SECONDS]" >&2; exit 2 ;;
-esac
+limit_scene=() limit_mesh=()
+if [ "$seconds" = "--ci" ]; then
+  limit_scene=(-seed=1 -runs=300000)
+  limit_mesh=(-seed=1 -runs=3000)
+  seconds=ci
+else
+  case "$seconds" in
+    ''|*[!0-9]*) echo "usage: $0 [SECONDS|--ci]" >&2; exit 2 ;;
+  esac
+  limit_scene=(-max_total_time="$seconds")
+  limit_mesh=(-max_total_time="$seconds")
+fi
 
 cmake --preset fuzz >/dev/null || exit 1
 cmake --build build/fuzz -j2 || exit 1
@@ -47,10 +59,10 @@ for name in scene mesh; do
   cp -n tests/fuzz/corpus/"$name"/* "$build/corpus/$name"/
 done
 
-echo "fuzz_scene: ${seconds}s"
-run fuzz_scene fuzz_scene "$build/corpus/scene" tests/fuzz/scene.dict -max_total_time="$seconds"
-echo "fuzz_mesh_fast: ${seconds}s"
-run fuzz_mesh_fast fuzz_mesh_fast "$build/corpus/mesh" tests/fuzz/mesh.dict -max_total_time="$seconds"
+echo "fuzz_scene: ${seconds}"
+run fuzz_scene fuzz_scene "$build/corpus/scene" tests/fuzz/scene.dict "${limit_scene[@]}"
+echo "fuzz_mesh_fast: ${seconds}"
+run fuzz_mesh_fast fuzz_mesh_fast "$build/corpus/mesh" tests/fuzz/mesh.dict "${limit_mesh[@]}"
 echo "fuzz_mesh: replaying the mesh corpus under ASan"
 run fuzz_mesh_replay fuzz_mesh "$build/corpus/mesh" tests/fuzz/mesh.dict -runs=0
 exit "$status"

@@ -9,5 +9,6 @@ bash cmake/deps.sh
 cmake --preset debug
 cmake --build --preset debug
 ctest --preset debug --output-on-failure --timeout 900
-# The libFuzzer targets (scene parser, mesh loading), briefly: cmake/fuzz.sh SECONDS runs them longer.
-bash cmake/fuzz.sh 60
+# The libFuzzer targets (scene parser, mesh loading), briefly and deterministically;
+# cmake/fuzz.sh SECONDS explores for longer.
+bash cmake/fuzz.sh --ci

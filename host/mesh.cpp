@@ -296,11 +296,17 @@ void checkPly(std::string_view text, const std::string& name) {
     while (pos < text.size() && !ended) {
         std::size_t eol = text.find('\n', pos);
         if (eol == text.npos) eol = text.size();
-        const std::vector<std::string_view> w = words(text.substr(pos, eol - pos));
+        const std::string_view line = text.substr(pos, eol - pos);
+        const std::vector<std::string_view> w = words(line);
         pos = std::min(eol + 1, text.size());
         if (w.empty() || w[0] == "ply" || w[0] == "comment" || w[0] == "obj_info") continue;
         if (w[0] == "end_header") {
-            ended = eol < text.size(); // assimp never reads a last line without its newline
+            // Exactly "end_header" and a newline: assimp never reads a last line
+            // without its newline, and bytes after the word (a vertical tab and
+            // data) send its binary reader off the end of its buffer.
+            if (line != "end_header" && line != "end_header\r")
+                throw InputError(name + ": PLY header's end_header line has more on it than end_header");
+            ended = eol < text.size();
         } else if (w[0] == "format" && w.size() >= 2) {
             if (!format.empty()) throw InputError(name + ": PLY header has more than one format line");
             format = std::string(w[1]);
@@ -308,7 +314,8 @@ void checkPly(std::string_view text, const std::string& name) {
             std::size_t at = 0;
             elements.push_back({std::string(w[1]), parseCount(w[2], at).value_or(0), {}});
         } else if (w[0] == "property" && w.size() >= 2 && !elements.empty()) {
-            // assimp carries on past a type it does not know: so does this.
+            // assimp 5.2 carries on past a type it does not know and can then
+            // crash freeing its half-built scene (found by fuzz_mesh): refuse it.
             PlyProperty p;
             if (w[1] == "list") {
                 p.list = true;
@@ -317,6 +324,9 @@ void checkPly(std::string_view text, const std::string& name) {
             } else {
                 p.type = plyType(w[1]).value_or(-1);
             }
+            if (p.type < 0 || (p.list && p.countType < 0))
+                throw InputError(name + ": PLY header: unknown property type in 'property " +
+                                 oneLine(std::string(w[1])) + " ...'");
             elements.back().properties.push_back(p);
         }
     }

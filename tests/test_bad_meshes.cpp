@@ -183,6 +183,7 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"empty_face.ply", nullptr, 1}, BadMesh{"empty_face_binary.ply", "no triangles"},
         // PLY headers that made assimp loop forever.
         BadMesh{"no_end_header.ply", "no end_header line"}, BadMesh{"end_header_at_eof.ply", "no end_header line"},
+        BadMesh{"end_header_junk.ply", "end_header line has more on it"},
         BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "no end_header line"},
         // Indices out of range. assimp's OFF reader clamps them to the last vertex.
         BadMesh{"index_range.obj", "index out of range"}, BadMesh{"index_negative.obj", "index out of range"},

@@ -28,17 +28,17 @@ constexpr const char* kExtensions[] = {".obj", ".off", ".ply", ".stl", ".gltf"};
 constexpr vkshade::NormalsMode kNormals[] = {vkshade::NormalsMode::Auto, vkshade::NormalsMode::Average,
                                              vkshade::NormalsMode::Provided};
 
-// One folder per process, removed at exit: files the input names (an MTL, a
-// glTF buffer) resolve next to it.
-const fs::path& folder() {
-    static const fs::path dir = [] {
-        fs::path d = fs::temp_directory_path() / ("vkshade-fuzz-mesh-" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        std::atexit([] { std::error_code ec; fs::remove_all(folder(), ec); });
-        return d;
-    }();
-    return dir;
-}
+// A folder per process that holds the input for the length of one run (files
+// it names, an MTL or a glTF buffer, resolve next to it); removed after each
+// run, so that it outlives only a run that crashed, with that run's input.
+struct InputFolder {
+    fs::path dir = fs::temp_directory_path() / ("vkshade-fuzz-mesh-" + std::to_string(::getpid()));
+    InputFolder() { fs::create_directories(dir); }
+    ~InputFolder() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+    }
+};
 
 bool finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -55,7 +55,8 @@ void check(bool ok, const char* what) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return 0;
-    const fs::path file = folder() / (std::string("input") + kExtensions[data[0] % 5]);
+    const InputFolder folder;
+    const fs::path file = folder.dir / (std::string("input") + kExtensions[data[0] % 5]);
     {
         std::ofstream out(file, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));

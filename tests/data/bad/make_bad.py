@@ -90,6 +90,8 @@ write("empty_face_binary.ply", ply_head(3, 1, "binary_little_endian") +
 # PLY content under a .gltf name (assimp picks the reader by content there).
 write("no_end_header.ply", ply_head(3, 1).replace("end_header\n", "") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 write("end_header_at_eof.ply", ply_head(3, 1)[:-1])
+write("end_header_junk.ply", ply_head(3, 1, "binary_little_endian").replace(b"end_header\n", b"end_header\x0b") +
+      struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<B3i", 3, 0, 1, 2))
 write("two_formats.ply", ply_head(3, 1).replace("format ascii 1.0\n", "format ascii 1.0\nformat binary_little_endian 1.0\n")
       + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 write("ply_named.gltf", ply_head(4000000000, 1).replace("end_header\n", ""))
