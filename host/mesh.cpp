@@ -299,21 +299,28 @@ void checkPly(std::string_view text, const std::string& name) {
         const std::string_view line = text.substr(pos, eol - pos);
         const std::vector<std::string_view> w = words(line);
         pos = std::min(eol + 1, text.size());
-        if (w.empty() || w[0] == "ply" || w[0] == "comment" || w[0] == "obj_info") continue;
-        if (w[0] == "end_header") {
+        if (w.empty()) continue;
+        const std::string keyword = lowercase(std::string(w[0])); // "pLy" passes assimp's magic check
+        if (keyword == "ply" || keyword == "comment" || keyword == "obj_info") continue;
+        if (keyword == "end_header") {
             // Exactly "end_header" and a newline: assimp never reads a last line
             // without its newline, and bytes after the word (a vertical tab and
             // data) send its binary reader off the end of its buffer.
             if (line != "end_header" && line != "end_header\r")
-                throw InputError(name + ": PLY header's end_header line has more on it than end_header");
+                throw InputError(name + ": PLY header's end_header line is not exactly \"end_header\"");
             ended = eol < text.size();
-        } else if (w[0] == "format" && w.size() >= 2) {
+        } else if (keyword == "format" && w.size() >= 2) {
             if (!format.empty()) throw InputError(name + ": PLY header has more than one format line");
             format = std::string(w[1]);
-        } else if (w[0] == "element" && w.size() >= 3) {
+        } else if (keyword == "element" && w.size() >= 3) {
+            // assimp 5.2 sizes its arrays by the first "vertex" (or "face")
+            // element and fills them from all: a second one writes past them.
+            for (const PlyElement& e : elements)
+                if (e.name == w[1])
+                    throw InputError(name + ": PLY header declares element '" + oneLine(e.name) + "' twice");
             std::size_t at = 0;
             elements.push_back({std::string(w[1]), parseCount(w[2], at).value_or(0), {}});
-        } else if (w[0] == "property" && w.size() >= 2 && !elements.empty()) {
+        } else if (keyword == "property" && w.size() >= 2 && !elements.empty()) {
             // assimp 5.2 carries on past a type it does not know and can then
             // crash freeing its half-built scene (found by fuzz_mesh): refuse it.
             PlyProperty p;
@@ -534,13 +541,22 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
         throw InputError(name + ": is UTF-16 or binary, not text (" + lowercase(ext.substr(1)) +
                          " files are ASCII or UTF-8)");
 
+    // Two importers claim .gltf and .glb, so assimp sniffs their content and,
+    // when neither takes it, offers it to every importer it has (a .gltf
+    // holding "vertexarray" text sends it into its OpenGEX parser, which reads
+    // past its buffer and then loops forever): what is not glTF stops here.
+    if ((ext == ".gltf" && !start.starts_with("{")) || (ext == ".glb" && !head.starts_with("glTF")))
+        throw InputError(name + ": is not glTF (" +
+                         (ext == ".gltf" ? "a .gltf file is a JSON object" : "a .glb file starts with \"glTF\"") + ")");
+
     const bool byExtension = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
-    const bool ply = byExtension ? ext == ".ply" : head.starts_with("ply");
+    const bool plyMagic = lowercase(head.substr(0, 3)) == "ply"; // assimp's check ignores case
+    const bool ply = byExtension ? ext == ".ply" : plyMagic;
     const bool off = byExtension ? ext == ".off"
                                  : lowercase(head.substr(0, 200)).find("off") != std::string::npos;
     if (!ply && !off && (ext == ".gltf" || ext == ".glb" || start.starts_with("{") || head.starts_with("glTF")))
         checkGltf(whole(), name);
-    if (ply && head.starts_with("ply")) checkPly(whole(), name);
+    if (ply && plyMagic) checkPly(whole(), name);
     if (off) checkOff(whole(), name);
 }
 

@@ -162,7 +162,7 @@ const std::vector<BadMesh>& badMeshes() {
     static const std::vector<BadMesh> cases = {
         // Empty and truncated.
         BadMesh{"empty.obj", "too small"}, BadMesh{"empty.off", "empty"}, BadMesh{"empty.ply", "empty"},
-        BadMesh{"empty.stl", "empty"}, BadMesh{"empty.gltf", "No suitable reader"},
+        BadMesh{"empty.stl", "empty"}, BadMesh{"empty.gltf", "is not glTF"},
         BadMesh{"truncated.obj", "LINE"},
         BadMesh{"truncated.off", "declares 8 vertices and 6 faces"},
         BadMesh{"truncated.ply", "declares 4 vertex and 2 face elements"},
@@ -183,8 +183,10 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"empty_face.ply", nullptr, 1}, BadMesh{"empty_face_binary.ply", "no triangles"},
         // PLY headers that made assimp loop forever.
         BadMesh{"no_end_header.ply", "no end_header line"}, BadMesh{"end_header_at_eof.ply", "no end_header line"},
-        BadMesh{"end_header_junk.ply", "end_header line has more on it"},
-        BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "no end_header line"},
+        BadMesh{"end_header_junk.ply", "end_header line is not exactly \"end_header\""},
+        BadMesh{"magic_case.ply", "declares 4000000000 vertex"},
+        BadMesh{"two_face_elements.ply", "declares element 'face' twice"}, // assimp wrote past its arrays
+        BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "is not glTF"},
         // Indices out of range. assimp's OFF reader clamps them to the last vertex.
         BadMesh{"index_range.obj", "index out of range"}, BadMesh{"index_negative.obj", "index out of range"},
         BadMesh{"index_zero.obj", "Invalid face index"}, BadMesh{"index_range.ply", "out of range"},
@@ -200,7 +202,7 @@ const std::vector<BadMesh>& badMeshes() {
         // Garbage.
         BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage_header.ply", "no end_header line"},
         BadMesh{"garbage.obj", "not text"}, BadMesh{"garbage.stl", "STL"},
-        BadMesh{"garbage.gltf", "No suitable reader"},
+        BadMesh{"garbage.gltf", "is not glTF"}, BadMesh{"opengex_named.gltf", "is not glTF"},
         // glTF node graphs and buffers.
         BadMesh{"gltf_deep.gltf", "deeper than 1024 levels"},
         BadMesh{"gltf_shared.gltf", "expands to more than 1048576 nodes"},
