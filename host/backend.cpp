@@ -133,8 +133,4 @@ void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t b
                          std::to_string(heap / 2 / 1048576) + " MiB (half the device's largest heap)");
 }
 
-const vk::Buffer& BackendImpl::renderToDevice(const FrameParams&, FrameStats&) {
-    throw std::logic_error("this backend cannot render into application buffers or images");
-}
-
 } // namespace vkshade

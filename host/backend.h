@@ -41,12 +41,11 @@ void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t b
 struct BackendImpl {
     virtual ~BackendImpl() = default;
     virtual void upload(const Geometry& geometry) = 0;
-    // Renders a frame and reads it back into out.
-    virtual void render(const FrameParams& frame, Image& out, FrameStats& stats) = 0;
     // Renders a frame and waits for it; the result stays on the device as
     // width * height vec4 of linear colour in the returned buffer (valid until
-    // the next call), usable as a transfer source.
-    virtual const vk::Buffer& renderToDevice(const FrameParams& frame, FrameStats& stats);
+    // the next call), usable as a transfer source. The Renderer reads it back
+    // or copies it into an application's target.
+    virtual const vk::Buffer& renderToDevice(const FrameParams& frame, FrameStats& stats) = 0;
 };
 
 std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx);

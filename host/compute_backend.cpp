@@ -100,14 +100,6 @@ public:
         descriptorsDirty_ = true;
     }
 
-    void render(const FrameParams& f, Image& out, FrameStats& stats) override {
-        const vk::Buffer& color = renderToDevice(f, stats);
-        out.width = f.width;
-        out.height = f.height;
-        out.pixels.resize(std::size_t(f.width) * f.height);
-        vk::readBuffer(ctx_, pool_, color, out.pixels.data(), out.pixels.size() * sizeof(glm::vec4));
-    }
-
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
         resizeFrame(f.width, f.height);

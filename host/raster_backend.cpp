@@ -318,14 +318,6 @@ class RasterBackend final : public BackendImpl {
         descriptorsDirty_ = true;
     }
 
-    void render(const FrameParams& f, Image& out, FrameStats& stats) override {
-        const vk::Buffer& color = renderToDevice(f, stats);
-        out.width = f.width;
-        out.height = f.height;
-        out.pixels.resize(std::size_t(f.width) * f.height);
-        vk::readBuffer(ctx_, pool_, color, out.pixels.data(), out.pixels.size() * sizeof(glm::vec4));
-    }
-
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
         const VkPhysicalDeviceLimits& limits = ctx_.properties.limits;

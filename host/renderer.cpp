@@ -52,6 +52,17 @@ struct Renderer::Impl {
         vk::destroyContext(ctx);
     }
 
+    // The pool for readbacks and copies into application targets, made on first use.
+    VkCommandPool commandPool() {
+        if (!copyPool) {
+            VkCommandPoolCreateInfo info = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+            info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+            info.queueFamilyIndex = ctx.queueFamily;
+            VK_CHECK(vkCreateCommandPool(ctx.device, &info, nullptr, &copyPool));
+        }
+        return copyPool;
+    }
+
     void checkFrame(const FrameParams& frame) const {
         if (!uploaded) throw std::logic_error("vkshade::Renderer: render before upload");
         if (frame.materials.size() != itemCount || frame.shading.size() != itemCount)
@@ -70,13 +81,9 @@ struct Renderer::Impl {
         }
         stats = {};
         const vk::Buffer& result = backend->renderToDevice(frame, stats);
-        if (!copyPool) {
-            VkCommandPoolCreateInfo info = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-            info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-            info.queueFamilyIndex = ctx.queueFamily;
-            VK_CHECK(vkCreateCommandPool(ctx.device, &info, nullptr, &copyPool));
+        if (!copyCmd) {
             VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-            alloc.commandPool = copyPool;
+            alloc.commandPool = commandPool();
             alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
             alloc.commandBufferCount = 1;
             VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &copyCmd));
@@ -163,7 +170,12 @@ Image Renderer::render(const FrameParams& frame) {
     translate([&] {
         if (impl_->copyPending) VK_CHECK(vkQueueWaitIdle(impl_->ctx.queue));
         impl_->copyPending = false;
-        impl_->backend->render(frame, out, impl_->stats);
+        const vk::Buffer& color = impl_->backend->renderToDevice(frame, impl_->stats);
+        out.width = frame.width;
+        out.height = frame.height;
+        out.pixels.resize(std::size_t(frame.width) * frame.height);
+        vk::readBuffer(impl_->ctx, impl_->commandPool(), color, out.pixels.data(),
+                       out.pixels.size() * sizeof(glm::vec4));
     });
     return out;
 }
