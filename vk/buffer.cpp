@@ -13,34 +13,34 @@ void createBuffer(Buffer& b, const Context& ctx, VkDeviceSize size, VkBufferUsag
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     VK_CHECK(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer));
     b.size = size;
+    try {
+        VkMemoryRequirements req;
+        vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
+        VkMemoryPropertyFlags want =
+            use == MemoryUse::Device   ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
+            : use == MemoryUse::Upload ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                       : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
+        std::uint32_t type = findMemoryType(ctx, req.memoryTypeBits, want);
+        // Host access needs host-visible memory, even where the preferred (cached) kind is missing.
+        if (use != MemoryUse::Device &&
+            !(ctx.memoryProperties.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
+            type = findMemoryType(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT);
+        VkMemoryPropertyFlags flags = ctx.memoryProperties.memoryTypes[type].propertyFlags;
 
-    VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
-    VkMemoryPropertyFlags want = use == MemoryUse::Device   ? VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT
-                                 : use == MemoryUse::Upload ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                                            : VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
-    std::uint32_t type = findMemoryType(ctx, req.memoryTypeBits, want);
-    // Host access needs host-visible memory, even where the preferred (cached) kind is missing.
-    if (use != MemoryUse::Device &&
-        !(ctx.memoryProperties.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
-        type = findMemoryType(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT);
-    VkMemoryPropertyFlags flags = ctx.memoryProperties.memoryTypes[type].propertyFlags;
-
-    VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    alloc.allocationSize = req.size;
-    alloc.memoryTypeIndex = type;
-    VkResult r = vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory);
-    if (r != VK_SUCCESS) {
-        vkDestroyBuffer(ctx.device, b.buffer, nullptr);
-        b = {};
-        VK_CHECK(r);
-    }
-    VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
-
-    bool hostVisible = flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
-    if (hostVisible && (use != MemoryUse::Device || !ctx.forceStaging)) {
-        VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
-        b.coherent = flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        alloc.allocationSize = req.size;
+        alloc.memoryTypeIndex = type;
+        VK_CHECK(injectedFault(ctx, FaultPlan::Kind::Allocate));
+        VK_CHECK(vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory));
+        VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
+        bool hostVisible = flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
+        if (hostVisible && (use != MemoryUse::Device || !ctx.forceStaging)) {
+            VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+            b.coherent = flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        }
+    } catch (...) {
+        destroyBuffer(b, ctx); // nothing half-made survives a failure
+        throw;
     }
 }
 
@@ -71,7 +71,8 @@ void endOnce(const Context& ctx, VkCommandPool pool, VkCommandBuffer cmd) {
     VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
-    VkResult r = vkQueueSubmit(ctx.queue, 1, &submit, fence);
+    VkResult r = injectedFault(ctx, FaultPlan::Kind::Submit);
+    if (r == VK_SUCCESS) r = vkQueueSubmit(ctx.queue, 1, &submit, fence);
     if (r == VK_SUCCESS) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
     vkDestroyFence(ctx.device, fence, nullptr);
     vkFreeCommandBuffers(ctx.device, pool, 1, &cmd);

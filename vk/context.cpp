@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "check.h"
@@ -97,10 +99,16 @@ std::uint32_t chooseQueueFamily(VkPhysicalDevice pd) {
 void readDeviceInfo(Context& ctx) {
     vkGetPhysicalDeviceProperties(ctx.physicalDevice, &ctx.properties);
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memoryProperties);
-    VkPhysicalDeviceDriverProperties driver = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+    VkPhysicalDeviceMaintenance3Properties maintenance3 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceDriverProperties driver = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES, &maintenance3};
     VkPhysicalDeviceProperties2 props2 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &driver};
     vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props2);
     ctx.driverName = std::string(driver.driverName) + " " + driver.driverInfo;
+    ctx.maxAllocationSize = maintenance3.maxMemoryAllocationSize;
+}
+
+void readFaultPlan(Context& ctx) {
+    if (const char* fault = std::getenv("VKSHADE_FAULT"); fault && *fault) ctx.fault = parseFaultPlan(fault);
 }
 
 } // namespace
@@ -120,6 +128,7 @@ bool deviceSupportsVkshade(VkPhysicalDevice pd, std::string* missing) {
 }
 
 void createContext(Context& ctx, const ContextOptions& options) {
+    readFaultPlan(ctx);
     bool validation = options.validation || envFlag("VKSHADE_VALIDATION");
     ctx.forceStaging = options.forceStaging || envFlag("VKSHADE_FORCE_STAGING");
     std::string selector = options.device;
@@ -205,6 +214,7 @@ void createContext(Context& ctx, const ContextOptions& options) {
 
 void adoptContext(Context& ctx, VkInstance instance, VkPhysicalDevice physicalDevice, VkDevice device,
                   std::uint32_t queueFamily, std::uint32_t queueIndex, bool forceStaging) {
+    readFaultPlan(ctx);
     ctx.instance = instance;
     ctx.physicalDevice = physicalDevice;
     ctx.device = device;
@@ -257,6 +267,33 @@ std::string deviceTypeName(VkPhysicalDeviceType type) {
     case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
     default: return "other";
     }
+}
+
+FaultPlan parseFaultPlan(const char* value) {
+    std::string v = value;
+    FaultPlan plan;
+    std::size_t colon = v.find(':');
+    std::string kind = v.substr(0, colon);
+    if (kind == "alloc")
+        plan.kind = FaultPlan::Kind::Allocate;
+    else if (kind == "lost")
+        plan.kind = FaultPlan::Kind::Submit;
+    char* end = nullptr;
+    unsigned long long n = colon == std::string::npos ? 0 : std::strtoull(v.c_str() + colon + 1, &end, 10);
+    if (plan.kind == FaultPlan::Kind::None || n == 0 || !end || *end)
+        throw std::invalid_argument("VKSHADE_FAULT='" + v + "': expected alloc:N or lost:N with N >= 1");
+    plan.countdown = n - 1;
+    return plan;
+}
+
+VkResult injectedFault(const Context& ctx, FaultPlan::Kind kind) {
+    if (ctx.fault.kind != kind) return VK_SUCCESS;
+    if (ctx.fault.countdown > 0) {
+        --ctx.fault.countdown;
+        return VK_SUCCESS;
+    }
+    ctx.fault = {};
+    return kind == FaultPlan::Kind::Allocate ? VK_ERROR_OUT_OF_DEVICE_MEMORY : VK_ERROR_DEVICE_LOST;
 }
 
 } // namespace vk

@@ -24,6 +24,15 @@ struct ContextOptions {
     bool forceStaging = false;
 };
 
+// Test hook: make the N-th device memory allocation (Allocate) or queue
+// submission (Submit) of one Context fail, as a driver out of memory or a lost
+// device would. Read from VKSHADE_FAULT ("alloc:N" or "lost:N") when the
+// Context is created or adopted; off otherwise.
+struct FaultPlan {
+    enum class Kind { None, Allocate, Submit } kind = Kind::None;
+    std::uint64_t countdown = 0; // calls of that kind left before the failing one
+};
+
 struct Context {
     VkInstance instance = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
@@ -37,6 +46,8 @@ struct Context {
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memoryProperties{};
     std::string driverName; // VkPhysicalDeviceDriverProperties::driverInfo
+    VkDeviceSize maxAllocationSize = 0; // VkPhysicalDeviceMaintenance3Properties (Vulkan 1.1)
+    mutable FaultPlan fault; // consumed by injectedFault (a Context is used by one thread)
 
     // Validation messages recorded by the debug messenger (the library never prints).
     std::mutex messagesMutex;
@@ -68,5 +79,13 @@ std::vector<std::string> takeValidationMessages(Context& ctx);
 std::uint32_t findMemoryType(const Context& ctx, std::uint32_t typeBits, VkMemoryPropertyFlags preferred);
 
 std::string deviceTypeName(VkPhysicalDeviceType type);
+
+// The fault hook at a call site: VK_SUCCESS, or the injected failure when the
+// plan's countdown for `kind` runs out at this call
+// (VK_ERROR_OUT_OF_DEVICE_MEMORY for Allocate, VK_ERROR_DEVICE_LOST for Submit).
+VkResult injectedFault(const Context& ctx, FaultPlan::Kind kind);
+
+// Parses VKSHADE_FAULT's value; throws std::invalid_argument when malformed.
+FaultPlan parseFaultPlan(const char* value);
 
 } // namespace vk

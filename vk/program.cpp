@@ -11,11 +11,7 @@ namespace vk {
 void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const VkDescriptorType> bindings,
                           VkShaderStageFlags stages, std::uint32_t pushConstantSize) {
     std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
-    std::uint32_t uniforms = 0, storage = 0;
-    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-        b[i] = {i, bindings[i], 1, stages, nullptr};
-        (bindings[i] == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ? uniforms : storage)++;
-    }
+    for (std::uint32_t i = 0; i < bindings.size(); ++i) b[i] = {i, bindings[i], 1, stages, nullptr};
     VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     setInfo.bindingCount = std::uint32_t(b.size());
     setInfo.pBindings = b.data();
@@ -29,22 +25,35 @@ void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<cons
     layoutInfo.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &pl.layout));
 
+    pl.types.assign(bindings.begin(), bindings.end());
+    pl.pushConstantSize = pushConstantSize;
+    allocateSets(pl, ctx, 1);
+}
+
+void allocateSets(PipelineLayout& pl, const Context& ctx, std::uint32_t count) {
+    if (count == 0) throw std::logic_error("allocateSets: at least one set");
+    if (pl.pool) vkDestroyDescriptorPool(ctx.device, pl.pool, nullptr);
+    pl.pool = VK_NULL_HANDLE;
+    pl.sets.clear();
+    std::uint32_t uniforms = 0, storage = 0;
+    for (VkDescriptorType t : pl.types) (t == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ? uniforms : storage)++;
     std::vector<VkDescriptorPoolSize> sizes;
-    if (uniforms) sizes.push_back({VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms});
-    if (storage) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storage});
+    if (uniforms) sizes.push_back({VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms * count});
+    if (storage) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storage * count});
     VkDescriptorPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    poolInfo.maxSets = 1;
+    poolInfo.maxSets = count;
     poolInfo.poolSizeCount = std::uint32_t(sizes.size());
     poolInfo.pPoolSizes = sizes.data();
     VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &pl.pool));
 
+    std::vector<VkDescriptorSetLayout> layouts(count, pl.setLayout);
     VkDescriptorSetAllocateInfo alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pl.pool;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &pl.setLayout;
-    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, &pl.set));
-    pl.bindingCount = std::uint32_t(bindings.size());
-    pl.pushConstantSize = pushConstantSize;
+    alloc.descriptorSetCount = count;
+    alloc.pSetLayouts = layouts.data();
+    std::vector<VkDescriptorSet> sets(count);
+    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, sets.data()));
+    pl.sets = std::move(sets);
 }
 
 void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx) {
@@ -54,19 +63,19 @@ void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx) {
     pl = {};
 }
 
-void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::span<const VkDescriptorType> types,
+void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
                       std::span<const Buffer* const> buffers) {
-    if (buffers.size() != pl.bindingCount || types.size() != pl.bindingCount)
-        throw std::logic_error("writeDescriptors: every binding must be given a buffer");
+    if (buffers.size() != pl.types.size() || set >= pl.sets.size())
+        throw std::logic_error("writeDescriptors: every binding of an existing set must be given a buffer");
     std::vector<VkDescriptorBufferInfo> infos(buffers.size());
     std::vector<VkWriteDescriptorSet> writes(buffers.size());
     for (std::uint32_t i = 0; i < buffers.size(); ++i) {
         infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[i].dstSet = pl.set;
+        writes[i].dstSet = pl.sets[set];
         writes[i].dstBinding = i;
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = types[i];
+        writes[i].descriptorType = pl.types[i];
         writes[i].pBufferInfo = &infos[i];
     }
     vkUpdateDescriptorSets(ctx.device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 #include <vulkan/vulkan.h>
 
 #include "buffer.h"
@@ -15,8 +16,8 @@ struct PipelineLayout {
     VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkDescriptorPool pool = VK_NULL_HANDLE;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    std::uint32_t bindingCount = 0;
+    std::vector<VkDescriptorSet> sets; // one per geometry batch
+    std::vector<VkDescriptorType> types;
     std::uint32_t pushConstantSize = 0;
 };
 
@@ -26,9 +27,13 @@ void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<cons
                           VkShaderStageFlags stages, std::uint32_t pushConstantSize);
 void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx);
 
-// Points binding i at buffers[i] (whole buffer). Every binding must be given.
-// The set must not be in use by pending GPU work.
-void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::span<const VkDescriptorType> types,
+// Replaces the layout's descriptor sets with `count` fresh ones (count >= 1).
+// No set may be in use by pending GPU work.
+void allocateSets(PipelineLayout& pl, const Context& ctx, std::uint32_t count);
+
+// Points binding i of set `set` at buffers[i] (whole buffer). Every binding
+// must be given. The set must not be in use by pending GPU work.
+void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
                       std::span<const Buffer* const> buffers);
 
 struct Program {

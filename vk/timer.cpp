@@ -1,5 +1,7 @@
 #include "timer.h"
 
+#include <algorithm>
+
 #include "check.h"
 
 namespace vk {
@@ -25,6 +27,12 @@ void destroyTimer(Timer& t, const Context& ctx) {
     t = {};
 }
 
+void timerReserve(Timer& t, const Context& ctx, std::uint32_t capacity) {
+    if (capacity <= t.capacity) return;
+    destroyTimer(t, ctx);
+    createTimer(t, ctx, capacity);
+}
+
 void timerBegin(Timer& t, VkCommandBuffer cmd) {
     t.used = 0;
     t.names.clear();
@@ -46,8 +54,14 @@ std::vector<PassTime> timerRead(const Timer& t, const Context& ctx) {
     VK_CHECK(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used, ticks.size() * sizeof(std::uint64_t),
                                    ticks.data(), sizeof(std::uint64_t),
                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    for (std::uint32_t k = 1; k < t.used; ++k)
-        out.push_back({t.names[k - 1], double(ticks[k] - ticks[k - 1]) * t.periodNs * 1e-6});
+    for (std::uint32_t k = 1; k < t.used; ++k) {
+        double ms = double(ticks[k] - ticks[k - 1]) * t.periodNs * 1e-6;
+        auto same = std::find_if(out.begin(), out.end(), [&](const PassTime& p) { return p.name == t.names[k - 1]; });
+        if (same != out.end())
+            same->ms += ms;
+        else
+            out.push_back({t.names[k - 1], ms});
+    }
     out.push_back({"frame", double(ticks[t.used - 1] - ticks[0]) * t.periodNs * 1e-6});
     return out;
 }

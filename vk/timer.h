@@ -22,6 +22,8 @@ struct Timer {
 
 void createTimer(Timer& t, const Context& ctx, std::uint32_t capacity);
 void destroyTimer(Timer& t, const Context& ctx);
+// Grows the pool to hold at least `capacity` timestamps (the pool must be idle).
+void timerReserve(Timer& t, const Context& ctx, std::uint32_t capacity);
 
 // Resets the pool and writes the start timestamp.
 void timerBegin(Timer& t, VkCommandBuffer cmd);
@@ -33,7 +35,8 @@ struct PassTime {
     double ms = 0.0;
 };
 
-// Reads the timestamps of a completed submission: one entry per pass and a
+// Reads the timestamps of a completed submission: one entry per pass name
+// (the sum over the passes of that name, in order of first appearance) and a
 // final "frame" entry from the first to the last timestamp. Empty when the
 // queue does not support timestamps.
 std::vector<PassTime> timerRead(const Timer& t, const Context& ctx);
