@@ -8,6 +8,7 @@ add_library(vkshade SHARED
   image.cpp
   procedural.cpp
   backend.cpp
+  batches.cpp
   renderer.cpp
   compute_backend.cpp
   bench.cpp

@@ -1,52 +1,86 @@
 #include "backend.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
 
+#include "batches.h"
 #include "check.h"
 #include "error.h"
 
 namespace vkshade {
 
-void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry) {
+std::uint64_t maxStorageBufferBytes(const vk::Context& ctx) {
+    std::uint64_t bytes = ctx.properties.limits.maxStorageBufferRange;
+    if (ctx.maxAllocationSize > 0) bytes = std::min<std::uint64_t>(bytes, ctx.maxAllocationSize);
+    return bytes;
+}
+
+void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry,
+                    bool withVertexOut, std::uint64_t maxBatchTriangles) {
     if (geometry.positions.size() >= (1ull << 32) || geometry.triangles.size() >= (1ull << 32) - 1)
         throw InputError("geometry: more than 2^32 vertices or triangles");
-    g.vertexCount = std::uint32_t(geometry.positions.size());
+    destroyGeometry(g, ctx);
     g.triangleCount = std::uint32_t(geometry.triangles.size());
     g.itemCount = std::uint32_t(geometry.items.size());
 
-    // Every vertex belongs to the draw item of the triangles that use it.
-    std::vector<std::uint32_t> vertexItem(g.vertexCount, 0);
-    for (const glm::uvec4& t : geometry.triangles) vertexItem[t.x] = vertexItem[t.y] = vertexItem[t.z] = t.w;
-
-    std::vector<glm::vec4> positions(std::max<std::size_t>(g.vertexCount, 1));
-    std::vector<glm::vec4> normals(positions.size(), glm::vec4(0.0f));
-    for (std::uint32_t i = 0; i < g.vertexCount; ++i) {
-        float item;
-        std::memcpy(&item, &vertexItem[i], sizeof item);
-        positions[i] = glm::vec4(geometry.positions[i], item);
-        if (i < geometry.normals.size()) normals[i] = glm::vec4(geometry.normals[i], 0.0f);
+    const std::uint32_t vertexBytes = withVertexOut ? sizeof(gpu::VertexOut) : sizeof(glm::vec4);
+    const BatchLimits limits = batchLimits(maxStorageBufferBytes(ctx), vertexBytes, sizeof(glm::uvec4),
+                                           maxBatchTriangles);
+    const std::vector<BatchPlan> plans = planBatches(geometry, limits);
+    std::vector<std::uint32_t> scratch;
+    try {
+        for (const BatchPlan& plan : plans) {
+            BatchData data = buildBatch(geometry, plan, scratch);
+            GpuBatch& b = g.batches.emplace_back();
+            b.firstTriangle = plan.firstTriangle;
+            b.triangleCount = plan.triangleCount;
+            b.vertexCount = plan.vertexCount;
+            // Every buffer holds at least one element (a binding needs a buffer).
+            if (data.positions.empty()) data.positions.push_back(glm::vec4(0.0f));
+            if (data.normals.empty()) data.normals.push_back(glm::vec4(0.0f));
+            if (data.triangles.empty()) data.triangles.push_back(glm::uvec4(0));
+            auto make = [&](vk::Buffer& buf, const void* bytes, std::size_t size) {
+                vk::createBuffer(buf, ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+                vk::uploadBuffer(ctx, pool, buf, bytes, size);
+                g.bytes += size;
+            };
+            make(b.positions, data.positions.data(), data.positions.size() * sizeof(glm::vec4));
+            make(b.normals, data.normals.data(), data.normals.size() * sizeof(glm::vec4));
+            make(b.triangles, data.triangles.data(), data.triangles.size() * sizeof(glm::uvec4));
+            if (withVertexOut) {
+                vk::createBuffer(b.vertexOut, ctx, data.positions.size() * sizeof(gpu::VertexOut),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+                g.intermediateBytes += b.vertexOut.size;
+            }
+            vk::createBuffer(b.faceColor, ctx, data.triangles.size() * sizeof(glm::vec4),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            g.intermediateBytes += b.faceColor.size;
+        }
+    } catch (...) {
+        destroyGeometry(g, ctx);
+        throw;
     }
-    std::vector<glm::uvec4> triangles(geometry.triangles.begin(), geometry.triangles.end());
-    if (triangles.empty()) triangles.push_back(glm::uvec4(0));
-
-    auto make = [&](vk::Buffer& b, const void* data, std::size_t bytes) {
-        vk::createBuffer(b, ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-        vk::uploadBuffer(ctx, pool, b, data, bytes);
-        g.bytes += bytes;
-    };
-    g.bytes = 0;
-    make(g.positions, positions.data(), positions.size() * sizeof(glm::vec4));
-    make(g.normals, normals.data(), normals.size() * sizeof(glm::vec4));
-    make(g.triangles, triangles.data(), triangles.size() * sizeof(glm::uvec4));
 }
 
 void destroyGeometry(GpuGeometry& g, const vk::Context& ctx) {
-    vk::destroyBuffer(g.positions, ctx);
-    vk::destroyBuffer(g.normals, ctx);
-    vk::destroyBuffer(g.triangles, ctx);
+    for (GpuBatch& b : g.batches)
+        for (vk::Buffer* buf : {&b.positions, &b.normals, &b.triangles, &b.vertexOut, &b.faceColor})
+            vk::destroyBuffer(*buf, ctx);
     g = {};
+}
+
+void bindBatch(std::span<const vk::Buffer*> b, const GpuBatch& batch, const vk::Buffer& frame,
+               const vk::Buffer& items, const vk::Buffer& lights) {
+    b[gpu::kBindingFrame] = &frame;
+    b[gpu::kBindingPositions] = &batch.positions;
+    b[gpu::kBindingNormals] = &batch.normals;
+    b[gpu::kBindingTriangles] = &batch.triangles;
+    b[gpu::kBindingItems] = &items;
+    b[gpu::kBindingLights] = &lights;
+    b[gpu::kBindingVertexOut] = batch.vertexOut.buffer ? &batch.vertexOut : &batch.faceColor;
+    b[gpu::kBindingFaceColor] = &batch.faceColor;
 }
 
 gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std::uint32_t triangleCount) {

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "buffer.h"
 #include "context.h"
@@ -11,19 +13,58 @@
 
 namespace vkshade {
 
-// Geometry on the device, uploaded once (bindings 1-3 of config.h).
-struct GpuGeometry {
+// One batch of the geometry on the device (bindings 1-3 and 6-7 of config.h),
+// its vertex indices local to the batch (host/batches.h).
+struct GpuBatch {
     vk::Buffer positions; // vec4: world xyz, w = draw item (uint bits)
     vk::Buffer normals;   // vec4: world unit normal
-    vk::Buffer triangles; // uvec4: i0, i1, i2, draw item
-    std::uint32_t vertexCount = 0;
+    vk::Buffer triangles; // uvec4: i0, i1, i2 (local), draw item
+    vk::Buffer vertexOut; // VertexOut per vertex (compute backend only)
+    vk::Buffer faceColor; // vec4 per triangle: flat shading's colour
+    std::uint32_t firstTriangle = 0; // global index of local triangle 0
     std::uint32_t triangleCount = 0;
-    std::uint32_t itemCount = 0;
-    std::size_t bytes = 0;
+    std::uint32_t vertexCount = 0;
 };
 
-void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry);
+// Geometry on the device, uploaded once, in batches that the device's buffer
+// limits allow (one batch unless the mesh is very large).
+struct GpuGeometry {
+    std::vector<GpuBatch> batches;
+    std::uint32_t triangleCount = 0;
+    std::uint32_t itemCount = 0;
+    std::size_t bytes = 0; // geometry buffers (positions, normals, triangles)
+    std::size_t intermediateBytes = 0; // vertexOut and faceColor
+};
+
+// Per-vertex and per-triangle bytes of the largest buffer elements, for batchLimits.
+struct BatchElementBytes {
+    std::uint32_t vertex;
+    std::uint32_t triangle;
+};
+
+// The largest buffer the device takes as one storage buffer and one allocation.
+std::uint64_t maxStorageBufferBytes(const vk::Context& ctx);
+
+// Uploads geometry in batches; withVertexOut allocates each batch's vertexOut.
+// maxBatchTriangles > 0 caps the triangles per batch (RendererOptions).
+void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry,
+                    bool withVertexOut, std::uint64_t maxBatchTriangles);
 void destroyGeometry(GpuGeometry& g, const vk::Context& ctx);
+
+// Points bindings 0-7 of config.h (frame, geometry, items, lights, vertexOut,
+// faceColor) at a batch's buffers and the frame's; a batch without vertexOut
+// binds its face colours there (that binding is then unused).
+void bindBatch(std::span<const vk::Buffer*> bindings, const GpuBatch& batch, const vk::Buffer& frame,
+               const vk::Buffer& items, const vk::Buffer& lights);
+
+// The push constants of every compute pass (bindings.h's Push block).
+struct PassPush {
+    std::uint32_t count;  // invocations (or triangles) the dispatch covers
+    std::uint32_t first;  // first local triangle of a setup range
+    std::uint32_t stride; // invocations per row of workgroups (vk::Groups1D::stride)
+    std::uint32_t base;   // global index of the batch's local triangle 0
+    std::uint32_t flags;  // shade: kShadeBackground
+};
 
 // The uniform block, draw items and lights of one frame.
 gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std::uint32_t triangleCount);
@@ -48,7 +89,13 @@ struct BackendImpl {
     virtual const vk::Buffer& renderToDevice(const FrameParams& frame, FrameStats& stats) = 0;
 };
 
-std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx);
-std::unique_ptr<BackendImpl> createRasterBackend(vk::Context& ctx);
+// Caps below the device's limits (RendererOptions); 0 = none.
+struct SplitOptions {
+    std::uint64_t maxBatchTriangles = 0;
+    std::uint64_t maxWorkItems = 0;
+};
+
+std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx, const SplitOptions& split);
+std::unique_ptr<BackendImpl> createRasterBackend(vk::Context& ctx, const SplitOptions& split);
 
 } // namespace vkshade

@@ -260,6 +260,8 @@ BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames
     p.geometryBytes = stats.geometryBytes;
     p.intermediateBytes = stats.intermediateBytes;
     p.workItems = stats.workItems;
+    p.batches = stats.batches;
+    p.setupRanges = stats.setupRanges;
     return p;
 }
 
@@ -321,6 +323,8 @@ Json recordJson(const BenchPoint& p, const BenchPlan& plan) {
          p.triangles ? double(p.intermediateBytes) / double(p.triangles) : 0.0},
         {"work_items", p.workItems},
         {"attempts", p.attempts},
+        {"batches", p.batches},
+        {"setup_ranges", p.setupRanges},
         {"ratio_compute_over_raster", p.ratio ? Json(*p.ratio) : Json(nullptr)},
     };
 }

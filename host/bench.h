@@ -15,6 +15,8 @@
 //   passes_ms [{name, median, min, max}, ...] (the backend's passes, "frame" excluded),
 //   device_bytes, geometry_bytes, intermediate_bytes, intermediate_bytes_per_triangle,
 //   work_items (compute's (triangle, tile) items; 0 for raster), attempts,
+//   batches (geometry batches: 1 unless the mesh exceeds one storage buffer),
+//   setup_ranges (compute's setup -> raster ranges; 0 for raster),
 //   ratio_compute_over_raster (median frame_ms of compute over raster at the same
 //   point, in both records of the pair; null unless both backends ran).
 #pragma once
@@ -97,6 +99,7 @@ struct BenchPoint {
     BenchFigure wallMs;                 // host time around Renderer::render, readback included
     std::size_t deviceBytes = 0, geometryBytes = 0, intermediateBytes = 0, workItems = 0;
     int attempts = 1;            // most renders a timed frame needed (compute's work list)
+    std::size_t batches = 1, setupRanges = 1; // FrameStats of the last frame
     std::optional<double> ratio; // compute / raster median GPU frame time at this point
 };
 

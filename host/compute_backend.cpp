@@ -4,6 +4,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "backend.h"
 #include "check.h"
@@ -21,12 +24,6 @@ namespace {
 
 using namespace gpu;
 
-struct Push {
-    std::uint32_t count;
-    std::uint32_t first;
-    std::uint32_t stride;
-};
-
 constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
     std::array<VkDescriptorType, kBindingCount> t{};
     t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
@@ -36,8 +33,18 @@ constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
 
 // Bytes of per-pixel intermediates: visibility (8) and linear colour (16).
 constexpr std::size_t kBytesPerPixel = 8 + 16;
-// The work list grows to fit a frame, up to this many items (8 bytes each).
+// The work list grows to fit a frame's (triangle, tile) items, up to this many
+// (8 bytes each) and what one storage buffer holds; beyond that a batch's
+// triangles go through setup and raster in several ranges.
 constexpr std::size_t kMaxWorkItems = std::size_t(1) << 28;
+
+// A range of one batch's triangles that goes through setup -> args -> raster
+// with the work list to itself.
+struct SetupRange {
+    std::uint32_t batch;
+    std::uint32_t first; // local to the batch
+    std::uint32_t count;
+};
 
 void computeBarrier(VkCommandBuffer cmd, VkAccessFlags srcAccess, VkPipelineStageFlags srcStage,
                     VkAccessFlags dstAccess, VkPipelineStageFlags dstStage) {
@@ -54,89 +61,133 @@ void passBarrier(VkCommandBuffer cmd) {
 
 class ComputeBackend final : public BackendImpl {
 public:
-    explicit ComputeBackend(vk::Context& ctx) : ctx_(ctx) {
+    ComputeBackend(vk::Context& ctx, const SplitOptions& split) : ctx_(ctx), split_(split) {
         VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
         poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
         poolInfo.queueFamilyIndex = ctx.queueFamily;
-        VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
-        vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(Push));
-        vk::createComputeProgram(vertex_, ctx, layout_, kSpv_vertex_comp, kGroupSize1D, 1);
-        vk::createComputeProgram(setup_, ctx, layout_, kSpv_setup_comp, kGroupSize1D, 1);
-        vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
-        vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1);
-        vk::createComputeProgram(shade_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D);
-        vk::createTimer(timer_, ctx, 16);
-        vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Device);
-        vk::createBuffer(counters_, ctx, sizeof(Counters),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
-                         vk::MemoryUse::Device);
+        try {
+            VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
+            vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
+            vk::createComputeProgram(vertex_, ctx, layout_, kSpv_vertex_comp, kGroupSize1D, 1);
+            vk::createComputeProgram(setup_, ctx, layout_, kSpv_setup_comp, kGroupSize1D, 1);
+            vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
+            vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1);
+            vk::createComputeProgram(shade_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D);
+            vk::createTimer(timer_, ctx, 16);
+            vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                             vk::MemoryUse::Device);
+            vk::createBuffer(counters_, ctx, sizeof(Counters),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                             vk::MemoryUse::Device);
+        } catch (...) {
+            destroy();
+            throw;
+        }
     }
 
-    ~ComputeBackend() override {
-        vkDeviceWaitIdle(ctx_.device);
-        for (vk::Buffer* b : {&frame_, &counters_, &items_, &lights_, &vertexOut_, &faceColor_, &visibility_,
-                              &work_, &color_})
-            vk::destroyBuffer(*b, ctx_);
-        destroyGeometry(geometry_, ctx_);
-        vk::destroyTimer(timer_, ctx_);
-        for (vk::Program* p : {&vertex_, &setup_, &args_, &raster_, &shade_}) vk::destroyProgram(*p, ctx_);
-        vk::destroyPipelineLayout(layout_, ctx_);
-        vkDestroyCommandPool(ctx_.device, pool_, nullptr);
-    }
+    ~ComputeBackend() override { destroy(); }
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
-        destroyGeometry(geometry_, ctx_);
-        for (vk::Buffer* b : {&items_, &vertexOut_, &faceColor_}) vk::destroyBuffer(*b, ctx_);
-        uploadGeometry(geometry_, ctx_, pool_, geometry);
-        const std::size_t vertices = std::max<std::size_t>(geometry_.vertexCount, 1);
-        const std::size_t triangles = std::max<std::size_t>(geometry_.triangleCount, 1);
-        vk::createBuffer(vertexOut_, ctx_, vertices * sizeof(VertexOut), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                         vk::MemoryUse::Device);
-        vk::createBuffer(faceColor_, ctx_, triangles * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                         vk::MemoryUse::Device);
+        vk::destroyBuffer(items_, ctx_);
+        uploadGeometry(geometry_, ctx_, pool_, geometry, true, split_.maxBatchTriangles);
         vk::createBuffer(items_, ctx_, std::max<std::size_t>(geometry_.itemCount, 1) * sizeof(ItemGpu),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
+        ranges_.clear();
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b)
+            ranges_.push_back({b, 0, geometry_.batches[b].triangleCount});
         descriptorsDirty_ = true;
     }
 
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
+        checkStorageSize(f.width, f.height);
         resizeFrame(f.width, f.height);
+        growRangeCounts();
         setLights(f);
 
-        FrameGpu frame = makeFrameGpu(f, geometry_.vertexCount, geometry_.triangleCount);
+        FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
         stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_;
 
-        // The work list must hold every (triangle, tile) item of the frame:
-        // when a frame overflows it, grow it to the count and render again.
-        Counters counters{};
+        // Each setup range must fit its (triangle, tile) items into the work
+        // list: when one overflows, grow the list to its count or, at the
+        // limit, split the range, and render the frame again. The image does
+        // not depend on the ranges (the depth test is order-independent).
         for (stats.attempts = 1;; ++stats.attempts) {
             frame.counts.w = std::uint32_t(workCapacity_);
             vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
             stats.uploadedBytes += sizeof frame;
             if (descriptorsDirty_) writeDescriptors();
+            vk::timerReserve(timer_, ctx_, std::uint32_t(3 + 4 * ranges_.size() + 2 * geometry_.batches.size()));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd); });
-            vk::readBuffer(ctx_, pool_, counters_, &counters, sizeof counters);
-            if (counters.workCount <= workCapacity_) break;
-            if (counters.workCount > kMaxWorkItems)
-                throw RenderError("a frame needs " + std::to_string(counters.workCount) +
-                                  " raster work items, beyond the limit of " + std::to_string(kMaxWorkItems));
-            growWork(counters.workCount);
+            std::vector<std::uint32_t> counts(ranges_.size());
+            vk::readBuffer(ctx_, pool_, rangeCounts_, counts.data(), counts.size() * sizeof(std::uint32_t));
+            stats.workItems = 0;
+            for (std::uint32_t c : counts) stats.workItems += c;
+            if (!refit(counts)) break;
         }
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_)) stats.passes.push_back({p.name, p.ms});
-        stats.workItems = counters.workCount;
+        stats.batches = geometry_.batches.size();
+        stats.setupRanges = ranges_.size();
         stats.geometryBytes = geometry_.bytes;
-        stats.intermediateBytes = vertexOut_.size + faceColor_.size + visibility_.size + work_.size + color_.size +
-                                  counters_.size + frame_.size + items_.size + lights_.size;
+        stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
+                                  counters_.size + rangeCounts_.size + frame_.size + items_.size + lights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return color_;
     }
 
 private:
+    std::uint32_t vertexCount() const {
+        std::uint32_t n = 0;
+        for (const GpuBatch& b : geometry_.batches) n += b.vertexCount;
+        return n;
+    }
+
+    // The most work items the list may hold: the device's storage buffer
+    // range, the API cap, and never less than one triangle can make (every
+    // tile of the image), so that a range of one triangle always fits.
+    std::size_t maxWorkCapacity() const {
+        std::size_t cap = std::min<std::uint64_t>(kMaxWorkItems, maxStorageBufferBytes(ctx_) / 8);
+        if (split_.maxWorkItems > 0) cap = std::min<std::size_t>(cap, split_.maxWorkItems);
+        return std::max(cap, imageTiles_);
+    }
+
+    // After a frame: false when every range fit; otherwise grows the list or
+    // splits the ranges that overflowed (true: render again).
+    bool refit(const std::vector<std::uint32_t>& counts) {
+        std::size_t peak = 0;
+        for (std::uint32_t c : counts) peak = std::max<std::size_t>(peak, c);
+        if (peak <= workCapacity_) return false;
+        const std::size_t limit = maxWorkCapacity();
+        if (workCapacity_ < limit) {
+            growWork(std::min(peak, limit));
+            return true;
+        }
+        std::vector<SetupRange> next;
+        for (std::size_t r = 0; r < ranges_.size(); ++r) {
+            const SetupRange& range = ranges_[r];
+            if (counts[r] <= workCapacity_) {
+                next.push_back(range);
+                continue;
+            }
+            if (range.count == 1)
+                throw std::logic_error("one triangle made more work items than the image has tiles");
+            // Pieces that each fit if the items spread evenly, with room to spare.
+            std::size_t pieces = std::min<std::size_t>(range.count, 2 * ((counts[r] + workCapacity_ - 1) / workCapacity_));
+            for (std::size_t k = 0; k < pieces; ++k) {
+                std::uint32_t a = std::uint32_t(range.count * k / pieces), b = std::uint32_t(range.count * (k + 1) / pieces);
+                if (b > a) next.push_back({range.batch, range.first + a, b - a});
+            }
+        }
+        ranges_ = std::move(next);
+        growRangeCounts();
+        return true;
+    }
+
     void record(VkCommandBuffer cmd) {
         vk::timerBegin(timer_, cmd);
         // Empty visibility is all ones: depth bits 0xffffffff exceed every depth in [0, 1).
@@ -146,48 +197,96 @@ private:
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         vk::timerMark(timer_, cmd, "clear");
 
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.set, 0, nullptr);
         // count elements, handled by `invocations` invocations.
-        auto run1D = [&](const vk::Program& p, std::uint32_t count, std::uint32_t first, std::uint64_t invocations) {
+        auto run1D = [&](const vk::Program& p, PassPush push, std::uint64_t invocations) {
             vk::Groups1D groups = vk::groups1D(ctx_, p, invocations);
-            Push push = {count, first, groups.stride};
+            push.stride = groups.stride;
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
             vk::dispatch1D(cmd, groups);
         };
+        auto bindBatch = [&](std::uint32_t b) {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b], 0,
+                                    nullptr);
+        };
 
-        run1D(vertex_, geometry_.vertexCount, 0, geometry_.vertexCount);
-        passBarrier(cmd);
-        vk::timerMark(timer_, cmd, "vertex");
+        std::size_t r = 0;
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+            const GpuBatch& batch = geometry_.batches[b];
+            bindBatch(b);
+            run1D(vertex_, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
+            passBarrier(cmd);
+            vk::timerMark(timer_, cmd, "vertex");
 
-        run1D(setup_, geometry_.triangleCount, 0, (std::uint64_t(geometry_.triangleCount) + kSetupBatch - 1) / kSetupBatch);
-        passBarrier(cmd);
-        vk::timerMark(timer_, cmd, "setup");
+            for (; r < ranges_.size() && ranges_[r].batch == b; ++r) {
+                const SetupRange& range = ranges_[r];
+                run1D(setup_, {range.count, range.first, 0, batch.firstTriangle, 0},
+                      (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
+                passBarrier(cmd);
+                vk::timerMark(timer_, cmd, "setup");
 
-        // args: push.count is the x limit; the raster pass's row stride follows from it.
-        const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
-        Push push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D};
-        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
-        vkCmdDispatch(cmd, 1, 1, 1);
-        computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                       VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
-                       VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-        vk::timerMark(timer_, cmd, "args");
+                // args: push.count is the x limit; the raster pass's row stride follows from it.
+                const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+                PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, batch.firstTriangle, 0};
+                vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
+                vkCmdDispatch(cmd, 1, 1, 1);
+                computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
+                               VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                vk::timerMark(timer_, cmd, "args");
 
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster_.pipeline);
-        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
-        passBarrier(cmd);
-        vk::timerMark(timer_, cmd, "raster");
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster_.pipeline);
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+                passBarrier(cmd);
+                vk::timerMark(timer_, cmd, "raster");
 
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_.pipeline);
-        vk::dispatch2D(cmd, shade_, width_, height_);
-        vk::timerMark(timer_, cmd, "shade");
+                // Record the range's item count, then empty the list for the next range.
+                computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                               VK_PIPELINE_STAGE_TRANSFER_BIT);
+                VkBufferCopy copy = {offsetof(Counters, workCount), r * sizeof(std::uint32_t), sizeof(std::uint32_t)};
+                vkCmdCopyBuffer(cmd, counters_.buffer, rangeCounts_.buffer, 1, &copy);
+                // The fill must follow the copy's read (same stage: an execution dependency).
+                VkMemoryBarrier readDone = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
+                                     &readDone, 0, nullptr, 0, nullptr);
+                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), sizeof(std::uint32_t), 0u);
+                computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                               VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            }
+        }
+
+        // Shade once per batch: each dispatch takes the pixels its batch won.
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+            const GpuBatch& batch = geometry_.batches[b];
+            bindBatch(b);
+            PassPush push = {batch.triangleCount, 0, 0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u};
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_.pipeline);
+            vk::dispatch2D(cmd, shade_, width_, height_);
+            // Batches write different pixels of one buffer; the validation layer sees one buffer.
+            if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
+            vk::timerMark(timer_, cmd, "shade");
+        }
 
         // Results are read by copies (staging) or by the host (mapped memory).
-        computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+        computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT,
                        VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
+    }
+
+    // The per-pixel buffers are storage buffers: each must fit one binding.
+    void checkStorageSize(int width, int height) const {
+        const std::uint64_t limit = maxStorageBufferBytes(ctx_);
+        const std::uint64_t colour = std::uint64_t(width) * std::uint64_t(height) * 16;
+        if (colour > limit)
+            throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) + " needs a " +
+                             std::to_string(colour / 1048576) + " MiB colour buffer, beyond the device's limit of " +
+                             std::to_string(limit / 1048576) +
+                             " MiB for one storage buffer (maxStorageBufferRange, maxMemoryAllocationSize)");
     }
 
     void resizeFrame(int width, int height) {
@@ -195,27 +294,39 @@ private:
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(visibility_, ctx_);
         vk::destroyBuffer(color_, ctx_);
-        width_ = width;
-        height_ = height;
+        width_ = height_ = 0; // until both buffers exist
+        descriptorsDirty_ = true;
         const std::size_t pixels = std::size_t(width) * height;
         vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-        if (!work_.buffer) {
+        imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
+        if (!work_.buffer || workCapacity_ < std::min(imageTiles_, maxWorkCapacity())) {
             // A first guess that fits typical frames: a few items per triangle
             // plus every tile of the image twice; grown on overflow.
-            std::size_t tiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
-            growWork(std::min<std::size_t>(kMaxWorkItems, std::max<std::size_t>(
-                                                              65536, geometry_.triangleCount / 4 + 2 * tiles)));
+            growWork(std::min(maxWorkCapacity(),
+                              std::max<std::size_t>({65536, geometry_.triangleCount / 4 + 2 * imageTiles_, workCapacity_})));
         }
-        descriptorsDirty_ = true;
+        width_ = width;
+        height_ = height;
     }
 
     void growWork(std::size_t items) {
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(work_, ctx_);
-        workCapacity_ = std::min(kMaxWorkItems, items + items / 4);
-        vk::createBuffer(work_, ctx_, workCapacity_ * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        workCapacity_ = 0;
         descriptorsDirty_ = true;
+        std::size_t capacity = std::min(maxWorkCapacity(), items + items / 4);
+        vk::createBuffer(work_, ctx_, capacity * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        workCapacity_ = capacity;
+    }
+
+    // One item count per setup range, read back after the frame.
+    void growRangeCounts() {
+        const std::size_t bytes = std::max<std::size_t>(ranges_.size(), 1) * sizeof(std::uint32_t);
+        if (rangeCounts_.size >= bytes) return;
+        vkDeviceWaitIdle(ctx_.device);
+        vk::destroyBuffer(rangeCounts_, ctx_);
+        vk::createBuffer(rangeCounts_, ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback);
     }
 
     void setLights(const FrameParams& f) {
@@ -223,31 +334,42 @@ private:
     }
 
     void writeDescriptors() {
-        std::array<const vk::Buffer*, kBindingCount> b{};
-        b[kBindingFrame] = &frame_;
-        b[kBindingPositions] = &geometry_.positions;
-        b[kBindingNormals] = &geometry_.normals;
-        b[kBindingTriangles] = &geometry_.triangles;
-        b[kBindingItems] = &items_;
-        b[kBindingLights] = &lights_;
-        b[kBindingVertexOut] = &vertexOut_;
-        b[kBindingFaceColor] = &faceColor_;
-        b[kBindingVisibility] = &visibility_;
-        b[kBindingWork] = &work_;
-        b[kBindingCounters] = &counters_;
-        b[kBindingColor] = &color_;
-        vk::writeDescriptors(ctx_, layout_, kBindingTypes, b);
+        for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
+            const GpuBatch& batch = geometry_.batches[s];
+            std::array<const vk::Buffer*, kBindingCount> b{};
+            bindBatch(b, batch, frame_, items_, lights_);
+            b[kBindingVisibility] = &visibility_;
+            b[kBindingWork] = &work_;
+            b[kBindingCounters] = &counters_;
+            b[kBindingColor] = &color_;
+            vk::writeDescriptors(ctx_, layout_, s, b);
+        }
         descriptorsDirty_ = false;
     }
 
+    void destroy() {
+        if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
+        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &items_, &lights_, &visibility_, &work_, &color_})
+            vk::destroyBuffer(*b, ctx_);
+        destroyGeometry(geometry_, ctx_);
+        vk::destroyTimer(timer_, ctx_);
+        for (vk::Program* p : {&vertex_, &setup_, &args_, &raster_, &shade_}) vk::destroyProgram(*p, ctx_);
+        vk::destroyPipelineLayout(layout_, ctx_);
+        if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
+        pool_ = VK_NULL_HANDLE;
+    }
+
     vk::Context& ctx_;
+    SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program vertex_, setup_, args_, raster_, shade_;
     vk::Timer timer_;
     GpuGeometry geometry_;
-    vk::Buffer frame_, counters_, items_, lights_, vertexOut_, faceColor_, visibility_, work_, color_;
+    std::vector<SetupRange> ranges_; // in batch order
+    vk::Buffer frame_, counters_, rangeCounts_, items_, lights_, visibility_, work_, color_;
     std::uint32_t width_ = 0, height_ = 0;
+    std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;
     std::size_t lightBytes_ = 0;
     bool descriptorsDirty_ = true;
@@ -255,6 +377,8 @@ private:
 
 } // namespace
 
-std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx) { return std::make_unique<ComputeBackend>(ctx); }
+std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx, const SplitOptions& split) {
+    return std::make_unique<ComputeBackend>(ctx, split);
+}
 
 } // namespace vkshade

@@ -23,13 +23,6 @@ namespace {
 
 using namespace gpu;
 
-// The push constants of bindings.h (only facets.comp reads them).
-struct Push {
-    std::uint32_t count;
-    std::uint32_t first;
-    std::uint32_t stride;
-};
-
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
@@ -48,8 +41,9 @@ constexpr VkShaderStageFlags kStages =
 // Bytes per pixel: colour attachment (16), depth attachment (4), readback buffer (16).
 constexpr std::size_t kBytesPerPixel = 16 + 4 + 16;
 
-// gl_VertexIndex is a signed 32-bit int: at most this many triangles per draw.
-constexpr std::uint64_t kMaxTriangles = std::uint64_t(std::numeric_limits<std::int32_t>::max()) / 3;
+// gl_VertexIndex is a signed 32-bit int: at most this many triangles per draw
+// (a cap on the batch size).
+constexpr std::uint64_t kMaxDrawTriangles = std::uint64_t(std::numeric_limits<std::int32_t>::max()) / 3;
 
 // An image, its memory and its view; owned, destroyed by destroyAttachment.
 struct Attachment {
@@ -88,6 +82,7 @@ void createAttachment(Attachment& a, const vk::Context& ctx, VkFormat format, Vk
         alloc.allocationSize = req.size;
         alloc.memoryTypeIndex =
             vk::findMemoryType(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        VK_CHECK(vk::injectedFault(ctx, vk::FaultPlan::Kind::Allocate));
         VK_CHECK(vkAllocateMemory(ctx.device, &alloc, nullptr, &a.memory));
         VK_CHECK(vkBindImageMemory(ctx.device, a.image, a.memory, 0));
         a.bytes = req.size;
@@ -264,7 +259,7 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessF
 
 class RasterBackend final : public BackendImpl {
   public:
-    explicit RasterBackend(vk::Context& ctx) : ctx_(ctx) {
+    RasterBackend(vk::Context& ctx, const SplitOptions& split) : ctx_(ctx), split_(split) {
         std::uint32_t familyCount = 0;
         vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
         std::vector<VkQueueFamilyProperties> families(familyCount);
@@ -284,7 +279,7 @@ class RasterBackend final : public BackendImpl {
             poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
             poolInfo.queueFamilyIndex = ctx.queueFamily;
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
-            vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, sizeof(Push));
+            vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, sizeof(PassPush));
             vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
@@ -301,20 +296,14 @@ class RasterBackend final : public BackendImpl {
     ~RasterBackend() override { destroy(); }
 
     void upload(const Geometry& geometry) override {
-        if (geometry.triangles.size() > kMaxTriangles)
-            throw InputError("geometry: " + std::to_string(geometry.triangles.size()) +
-                             " triangles, beyond the raster backend's limit of " +
-                             std::to_string(kMaxTriangles));
         vkDeviceWaitIdle(ctx_.device);
-        destroyGeometry(geometry_, ctx_);
-        for (vk::Buffer* b : {&items_, &faceColor_})
-            vk::destroyBuffer(*b, ctx_);
-        uploadGeometry(geometry_, ctx_, pool_, geometry);
-        const std::size_t triangles = std::max<std::size_t>(geometry_.triangleCount, 1);
-        vk::createBuffer(faceColor_, ctx_, triangles * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                         vk::MemoryUse::Device);
+        vk::destroyBuffer(items_, ctx_);
+        std::uint64_t cap = split_.maxBatchTriangles > 0 ? std::min<std::uint64_t>(split_.maxBatchTriangles, kMaxDrawTriangles)
+                                                         : kMaxDrawTriangles;
+        uploadGeometry(geometry_, ctx_, pool_, geometry, false, cap);
         vk::createBuffer(items_, ctx_, std::max<std::size_t>(geometry_.itemCount, 1) * sizeof(ItemGpu),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         descriptorsDirty_ = true;
     }
 
@@ -331,7 +320,9 @@ class RasterBackend final : public BackendImpl {
         setLights(f);
         VkPipeline pipeline = pipelineFor(f.cull);
 
-        FrameGpu frame = makeFrameGpu(f, geometry_.vertexCount, geometry_.triangleCount);
+        std::uint32_t vertices = 0;
+        for (const GpuBatch& b : geometry_.batches) vertices += b.vertexCount;
+        FrameGpu frame = makeFrameGpu(f, vertices, geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
         vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
@@ -347,9 +338,11 @@ class RasterBackend final : public BackendImpl {
             stats.passes.push_back({p.name, p.ms});
         stats.workItems = 0;
         stats.attempts = 1;
+        stats.batches = geometry_.batches.size();
+        stats.setupRanges = 0;
         stats.geometryBytes = geometry_.bytes;
-        stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + faceColor_.size + frame_.size +
-                                  items_.size + lights_.size;
+        stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
+                                  frame_.size + items_.size + lights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return pixels_;
     }
@@ -363,13 +356,17 @@ class RasterBackend final : public BackendImpl {
         if (anyFlat && geometry_.triangleCount > 0) {
             memoryBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                           0);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.set,
-                                    0, nullptr);
-            vk::Groups1D groups = vk::groups1D(ctx_, facets_, geometry_.triangleCount);
-            Push push = {geometry_.triangleCount, 0, groups.stride};
-            vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, facets_.pipeline);
-            vk::dispatch1D(cmd, groups);
+            for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+                const GpuBatch& batch = geometry_.batches[b];
+                if (batch.triangleCount == 0) continue;
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b],
+                                        0, nullptr);
+                vk::Groups1D groups = vk::groups1D(ctx_, facets_, batch.triangleCount);
+                PassPush push = {batch.triangleCount, 0, groups.stride, batch.firstTriangle, 0};
+                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+                vk::dispatch1D(cmd, groups);
+            }
             memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                           VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
         }
@@ -390,10 +387,15 @@ class RasterBackend final : public BackendImpl {
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.set, 0,
-                                nullptr);
-        // Triangle t is vertices 3t, 3t + 1, 3t + 2; primitive order is triangle order.
-        if (geometry_.triangleCount > 0) vkCmdDraw(cmd, 3 * geometry_.triangleCount, 1, 0, 0);
+        // One draw per batch, in order: triangle t of a batch is vertices 3t,
+        // 3t + 1, 3t + 2, so primitive order is triangle order (the depth tie-break).
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+            const GpuBatch& batch = geometry_.batches[b];
+            if (batch.triangleCount == 0) continue;
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.sets[b], 0,
+                                    nullptr);
+            vkCmdDraw(cmd, 3 * batch.triangleCount, 1, 0, 0);
+        }
         vkCmdEndRenderPass(cmd);
         vk::timerMark(timer_, cmd, "draw");
 
@@ -456,23 +458,18 @@ class RasterBackend final : public BackendImpl {
     }
 
     void writeDescriptors() {
-        std::array<const vk::Buffer*, kRasterBindings> b{};
-        b[kBindingFrame] = &frame_;
-        b[kBindingPositions] = &geometry_.positions;
-        b[kBindingNormals] = &geometry_.normals;
-        b[kBindingTriangles] = &geometry_.triangles;
-        b[kBindingItems] = &items_;
-        b[kBindingLights] = &lights_;
-        b[kBindingVertexOut] = &faceColor_; // unused here (see kRasterBindings)
-        b[kBindingFaceColor] = &faceColor_;
-        vk::writeDescriptors(ctx_, layout_, kBindingTypes, b);
+        for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
+            std::array<const vk::Buffer*, kRasterBindings> b{};
+            bindBatch(b, geometry_.batches[s], frame_, items_, lights_); // vertexOut: unused here
+            vk::writeDescriptors(ctx_, layout_, s, b);
+        }
         descriptorsDirty_ = false;
     }
 
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         destroyFrame();
-        for (vk::Buffer* b : {&frame_, &items_, &lights_, &faceColor_})
+        for (vk::Buffer* b : {&frame_, &items_, &lights_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -492,6 +489,7 @@ class RasterBackend final : public BackendImpl {
     }
 
     vk::Context& ctx_;
+    SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program facets_;
@@ -502,7 +500,7 @@ class RasterBackend final : public BackendImpl {
     Attachment color_, depth_;
     vk::Timer timer_;
     GpuGeometry geometry_;
-    vk::Buffer frame_, items_, lights_, faceColor_;
+    vk::Buffer frame_, items_, lights_;
     vk::Buffer pixels_; // the colour image copied out: width * height vec4, row 0 first
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t lightBytes_ = 0;
@@ -511,8 +509,8 @@ class RasterBackend final : public BackendImpl {
 
 } // namespace
 
-std::unique_ptr<BackendImpl> createRasterBackend(vk::Context& ctx) {
-    return std::make_unique<RasterBackend>(ctx);
+std::unique_ptr<BackendImpl> createRasterBackend(vk::Context& ctx, const SplitOptions& split) {
+    return std::make_unique<RasterBackend>(ctx, split);
 }
 
 } // namespace vkshade

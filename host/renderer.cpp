@@ -103,6 +103,7 @@ struct Renderer::Impl {
         submit.pCommandBuffers = &copyCmd;
         submit.signalSemaphoreCount = std::uint32_t(sync.signal.size());
         submit.pSignalSemaphores = sync.signal.data();
+        VK_CHECK(vk::injectedFault(ctx, vk::FaultPlan::Kind::Submit));
         VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, sync.fence));
         copyPending = true;
     }
@@ -135,8 +136,11 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
                 o.forceStaging = options.forceStaging;
                 vk::createContext(impl_->ctx, o);
             }
-            impl_->backend = options.backend == Backend::Compute ? createComputeBackend(impl_->ctx)
-                                                                 : createRasterBackend(impl_->ctx);
+            SplitOptions split;
+            split.maxBatchTriangles = options.maxBatchTriangles;
+            split.maxWorkItems = options.maxWorkItems;
+            impl_->backend = options.backend == Backend::Compute ? createComputeBackend(impl_->ctx, split)
+                                                                 : createRasterBackend(impl_->ctx, split);
         } catch (const vk::VulkanError&) {
             throw;
         } catch (const std::invalid_argument&) {

@@ -67,6 +67,14 @@ struct RendererOptions {
     std::string device;        // index or name substring; "" picks one (VKSHADE_DEVICE overrides)
     bool validation = false;   // Khronos validation layer (VKSHADE_VALIDATION=1 forces it)
     bool forceStaging = false; // never map device memory (VKSHADE_FORCE_STAGING=1 forces it)
+    // Caps on how much one batch or pass handles; 0 keeps the device's limits.
+    // vkshade splits a mesh into batches that one storage buffer holds
+    // (maxStorageBufferRange, maxMemoryAllocationSize) and, in the compute
+    // backend, a batch's triangles into setup ranges whose raster work fits the
+    // work list. Smaller caps exercise those paths (tests) or bound memory; the
+    // image never depends on them.
+    std::size_t maxBatchTriangles = 0; // triangles per geometry batch
+    std::size_t maxWorkItems = 0;      // compute: work-list entries (at least the image's 16x16 tiles)
 };
 
 // Everything a frame needs besides the geometry.
@@ -99,6 +107,8 @@ struct FrameStats {
     std::size_t intermediateBytes = 0; // of which per-frame intermediate buffers
     std::size_t workItems = 0;         // compute: (triangle, tile) items of the last frame
     int attempts = 1;                  // compute: frames rendered to fit the work list
+    std::size_t batches = 1;           // geometry batches (buffers of one batch each)
+    std::size_t setupRanges = 1;       // compute: setup -> raster ranges over the batches
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
 };
 

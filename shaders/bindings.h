@@ -25,9 +25,11 @@ layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counte
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
 
 layout(push_constant) uniform Push {
-    uint count;  // invocations this dispatch covers (vk::dispatch1D)
-    uint first;  // first triangle of the batch
+    uint count;  // invocations this dispatch covers (vk::dispatch1D); shade: the batch's triangles
+    uint first;  // setup: first local triangle of the range
     uint stride; // invocations per row of workgroups (vk::Groups1D::stride)
+    uint base;   // global index of the batch's local triangle 0 (visibility keys are global)
+    uint flags;  // shade: kShadeBackground
 } push;
 
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).

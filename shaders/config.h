@@ -34,6 +34,10 @@ VKSHADE_CONST(uint, kSmallTrianglePixels, 256u);
 // Triangles one setup invocation handles in turn (amortises its fixed cost).
 VKSHADE_CONST(uint, kSetupBatch, 16u);
 
+// Shade pass flag: this dispatch also writes the background of uncovered pixels
+// (the first batch's; every batch shades the pixels its own triangles won).
+VKSHADE_CONST(uint, kShadeBackground, 1u);
+
 // Workgroup sizes (specialization constants 0 and 1 of every pass).
 VKSHADE_CONST(uint, kGroupSize1D, 64u);
 VKSHADE_CONST(uint, kGroupSize2D, 8u);

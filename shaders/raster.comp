@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Raster pass, one invocation per (triangle, tile) work item: the triangle's
-// covered pixels inside the tile go through the depth test.
+// covered pixels inside the tile go through the depth test. Work items name
+// the batch's local triangle.
 #include "bindings.h"
 #include "raster.h"
 
@@ -16,5 +17,5 @@ void main() {
     if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
     ivec2 tile = ivec2(item.y & 0xffffu, item.y >> 16) * int(kTileSize);
     ivec4 rect = ivec4(max(s.bounds.xy, tile), min(s.bounds.zw, tile + int(kTileSize) - 1));
-    rasterizeRect(s, item.x, rect);
+    rasterizeRect(s, push.base + item.x, rect);
 }

@@ -10,6 +10,7 @@
 
 layout(local_size_x_id = 0) in;
 
+// t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
     uvec4 tri = triangles[t];
     Setup s;
@@ -24,7 +25,7 @@ void setupOne(uint t) {
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
     if (extent.x * extent.y <= kSmallTrianglePixels) {
-        rasterizeRect(s, t, s.bounds);
+        rasterizeRect(s, push.base + t, s.bounds);
         return;
     }
     uvec2 tile0 = uvec2(s.bounds.xy) / kTileSize, tile1 = uvec2(s.bounds.zw) / kTileSize;

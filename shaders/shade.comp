@@ -116,8 +116,11 @@ void main() {
     uint index = uint(pixel.y) * frame.size.x + uint(pixel.x);
     uint64_t key = visibility[index];
     vec3 color = frame.background.xyz;
+    // One dispatch per batch: it shades the pixels its triangles won (and, for
+    // the first batch, the uncovered ones); the other pixels belong to others.
+    uint t = uint(key & 0xffffffffUL) - push.base;
+    if (key == ~uint64_t(0) ? (push.flags & kShadeBackground) == 0u : t >= push.count) return;
     if (key != ~uint64_t(0)) {
-        uint t = uint(key & 0xffffffffUL);
         uvec4 tri = triangles[t];
         ItemGpu m = items[tri.w];
         uint shading = m.info.x;

@@ -161,7 +161,7 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
         EXPECT_TRUE(counts.count(requested)) << requested;
         for (const char* key : {"triangles", "vertices", "width", "height", "pixels", "timed_frames",
                                 "device_bytes", "geometry_bytes", "intermediate_bytes",
-                                "intermediate_bytes_per_triangle", "attempts", "cpu_threads"})
+                                "intermediate_bytes_per_triangle", "attempts", "batches", "cpu_threads"})
             EXPECT_TRUE(positive(r.value(key, json()))) << key;
         EXPECT_EQ(r.value("width", 0), 512);
         EXPECT_EQ(r.value("height", 0), 512);
@@ -177,6 +177,9 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
         // Work items count large triangles' tiles: zero when every triangle is
         // small enough for setup to rasterize in place, never negative.
         EXPECT_TRUE(r.value("work_items", json()).is_number_unsigned()) << r.value("work_items", json());
+        // The quick sweep's meshes fit one batch; compute runs one setup range per batch.
+        EXPECT_EQ(r.value("batches", 0), 1);
+        EXPECT_EQ(r.value("setup_ranges", -1), r.value("backend", std::string()) == "compute" ? 1 : 0);
 
         expectFigure(field(r, "frame_ms"), "frame_ms");
         expectFigure(field(r, "wall_ms"), "wall_ms");

@@ -1,0 +1,181 @@
+// Splitting big meshes and busy frames: geometry beyond one buffer goes to
+// the device in batches, and a compute frame whose raster work overflows the
+// work list at its limit runs setup over several triangle ranges. Neither may
+// change a single bit of the image: every case renders once unsplit and once
+// with caps that force many batches and ranges, and the two must be equal.
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "gpu.h"
+
+namespace vkshade::test {
+namespace {
+
+constexpr std::size_t kBatchTriangles = 700;
+
+std::unique_ptr<Renderer> splitRenderer(Backend backend) {
+    RendererOptions o;
+    o.backend = backend;
+    o.validation = true;
+    o.maxBatchTriangles = kBatchTriangles;
+    o.maxWorkItems = 1; // raised to the image's tile count: a range of one triangle always fits
+    return std::make_unique<Renderer>(o);
+}
+
+// A fine sphere (many batches) in front of a coarse torus close to the camera
+// (big triangles: raster work items), plus a second fine sphere behind.
+struct World {
+    Scene scene;
+    Geometry geometry;
+};
+
+World world(Shading model, bool nearCut) {
+    World w;
+    w.scene = basicScene(128, 96, nearCut ? glm::vec3(0.15f, 0.1f, 1.03f) : glm::vec3(0.3f, 0.6f, 3.2f));
+    addObject(w.scene, model, {0.7f, 0.3f, 0.3f});
+    addObject(w.scene, model, {0.3f, 0.7f, 0.3f});
+    addObject(w.scene, model, {0.3f, 0.3f, 0.8f});
+    w.scene.objects[1].transform.translate = {0.2f, -0.1f, 1.2f};
+    w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
+    w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
+    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(9000)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeSphereWithTriangles(6000))});
+    return w;
+}
+
+struct Case {
+    Backend backend;
+    Shading model;
+    Interpolation interpolation;
+    Cull cull;
+    bool nearCut;
+};
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info) {
+    const Case& c = info.param;
+    return std::string(toString(c.backend)) + "_" + toString(c.model) + "_" +
+           (c.interpolation == Interpolation::Perspective ? "perspective" : "screen") + "_" +
+           (c.cull == Cull::Back ? "back" : "none") + (c.nearCut ? "_nearcut" : "_outside");
+}
+
+std::vector<Case> cases() {
+    std::vector<Case> out;
+    for (Backend b : {Backend::Compute, Backend::Raster})
+        for (Shading m : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+            for (bool nearCut : {false, true}) {
+                out.push_back({b, m, Interpolation::Screen, Cull::None, nearCut});
+                out.push_back({b, m, Interpolation::Perspective, Cull::Back, nearCut});
+            }
+    return out;
+}
+
+class Split : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Split, SameBitsAsOneBatch) {
+    const Case& c = GetParam();
+    World w = world(c.model, c.nearCut);
+    w.scene.interpolation = c.interpolation;
+    w.scene.cull = c.cull;
+    const FrameParams frame = frameFromScene(w.scene, w.geometry);
+
+    Renderer& whole = rendererFor(c.backend);
+    whole.upload(w.geometry);
+    Image expected = whole.render(frame);
+    EXPECT_EQ(whole.stats().batches, 1u);
+    for (const std::string& m : whole.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+
+    static std::map<Backend, std::unique_ptr<Renderer>> split;
+    if (!split[c.backend]) split[c.backend] = splitRenderer(c.backend);
+    Renderer& r = *split[c.backend];
+    r.upload(w.geometry);
+    Image image = r.render(frame);
+    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    const FrameStats& stats = r.stats();
+    const std::size_t triangles = w.geometry.triangles.size();
+    EXPECT_EQ(stats.batches, (triangles + kBatchTriangles - 1) / kBatchTriangles);
+    if (c.backend == Backend::Compute && !c.nearCut)
+        EXPECT_GT(stats.setupRanges, stats.batches) << "the torus's big triangles should overflow the work list";
+    dumpImage(image, caseName({c, 0}));
+
+    ASSERT_EQ(image.pixels.size(), expected.pixels.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < image.pixels.size(); ++i)
+        differ += std::memcmp(&image.pixels[i], &expected.pixels[i], sizeof(glm::vec4)) != 0;
+    EXPECT_EQ(differ, 0u) << "pixels that differ from the unsplit render";
+    // Not a blank frame: the split path must really draw the meshes.
+    EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4);
+
+    // The split renderer goes back to one batch for a small mesh.
+    if (c.model == Shading::Phong && !c.nearCut && c.cull == Cull::None) {
+        Scene s = basicScene(64, 48, {0.0f, 0.0f, 3.0f});
+        addObject(s, Shading::Phong);
+        Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphere(1.0f, 8, 16))});
+        r.upload(g);
+        whole.upload(g);
+        Image a = r.render(frameFromScene(s, g)), b = whole.render(frameFromScene(s, g));
+        EXPECT_EQ(r.stats().batches, 1u);
+        EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Matrix, Split, ::testing::ValuesIn(cases()), caseName);
+
+// The compute backend's per-pixel buffers are storage buffers: an image whose
+// colour buffer exceeds what one storage buffer may hold is refused before
+// anything is allocated, with the limit in the message.
+TEST(SplitLimits, ImageBeyondOneStorageBufferIsRefused) {
+    Renderer& r = rendererFor(Backend::Compute);
+    Scene s = basicScene(64, 48, {0.0f, 0.0f, 3.0f});
+    addObject(s, Shading::Phong);
+    Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphere(1.0f, 8, 16))});
+    r.upload(g);
+    FrameParams f = frameFromScene(s, g);
+    // 16 bytes a pixel; lavapipe allows 128 MiB per storage buffer.
+    f.width = 8192;
+    f.height = 4096 + 64;
+    try {
+        r.render(f);
+        GTEST_SKIP() << "this device binds a " << f.width << "x" << f.height << " colour buffer";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("maxStorageBufferRange"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("8192x4160"), std::string::npos) << e.what();
+    }
+    // The renderer is still usable.
+    Image ok = r.render(frameFromScene(s, g));
+    EXPECT_GT(countNonBackground(ok, s.background), 500u);
+    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
+// A mesh beyond what one storage buffer holds on this device (lavapipe: 128
+// MiB, i.e. 8.4M triangles of 16 bytes or 4.2M vertices of 32): both backends
+// render it in batches, agree with each other, and cover the analytic disc.
+TEST(SplitLimits, MeshBeyondOneStorageBufferRendersInBatches) {
+    Scene scene = basicScene(320, 240, {0.0f, 0.0f, 4.0f});
+    addObject(scene, Shading::Phong);
+    Geometry g = buildGeometry(scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(9000000))});
+    ASSERT_GE(g.triangles.size(), 8900000u);
+    std::map<Backend, Image> images;
+    for (Backend b : {Backend::Compute, Backend::Raster}) {
+        Renderer& r = rendererFor(b);
+        r.upload(g);
+        images[b] = r.render(frameFromScene(scene, g));
+        for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        // lavapipe binds at most 128 MiB per storage buffer; other devices may hold it whole.
+        if (r.stats().batches == 1 && r.deviceName().find("llvmpipe") == std::string::npos)
+            GTEST_SKIP() << r.deviceName() << " holds the mesh in one batch";
+        EXPECT_GE(r.stats().batches, 2u) << toString(b);
+        // The unit sphere at distance 4 with fov_y 45: a disc of radius
+        // tan(asin(1/4)) / tan(22.5 deg) * 120 = 74.84 pixels, area 17,596.
+        std::size_t covered = countNonBackground(images[b], scene.background);
+        EXPECT_GT(covered, 17250u) << toString(b);
+        EXPECT_LT(covered, 17950u) << toString(b);
+        dumpImage(images[b], std::string("beyond_one_buffer_") + toString(b));
+    }
+    Comparison cmp = compareImages(images[Backend::Compute], images[Backend::Raster]);
+    EXPECT_LE(cmp.differing, 20u) << cmp.report;
+}
+
+} // namespace
+} // namespace vkshade::test
