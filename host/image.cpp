@@ -109,13 +109,21 @@ std::string writeWithOiio(const Image& image, const std::filesystem::path& path,
 
 } // namespace
 
-void writeImage(const Image& image, const std::filesystem::path& file) {
+void checkImagePath(const std::filesystem::path& file) {
     const std::string ext = lowerExtension(file);
-    const std::optional<Encoding> encoding = encodingFor(ext);
-    if (!encoding || !OIIO::ImageOutput::create(file.string())) {
+    if (!encodingFor(ext) || !OIIO::ImageOutput::create(file.string())) {
         OIIO::geterror(); // clear the message a failed create leaves behind
         throw InputError(file.string() + ": unsupported image format '" + ext + "'");
     }
+    const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec))
+        throw InputError(file.string() + ": the folder " + folder.string() + " does not exist");
+}
+
+void writeImage(const Image& image, const std::filesystem::path& file) {
+    checkImagePath(file);
+    const std::optional<Encoding> encoding = encodingFor(lowerExtension(file));
     if (image.width <= 0 || image.height <= 0 ||
         image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
         throw RenderError(file.string() + ": image has " + std::to_string(image.pixels.size()) +

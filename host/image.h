@@ -30,4 +30,8 @@ std::vector<std::uint8_t> toSrgb8(const Image& image);
 // Throws InputError for an unknown extension, RenderError when writing fails.
 void writeImage(const Image& image, const std::filesystem::path& file);
 
+// Throws InputError unless writeImage could write `file`: a known format and
+// an existing folder. Lets a caller refuse a bad output name before rendering.
+void checkImagePath(const std::filesystem::path& file);
+
 } // namespace vkshade

@@ -33,6 +33,7 @@ std::pair<int, int> parseSize(const std::string& s) {
 
 int renderCommand(const RenderArgs& a) {
     Scene scene = loadScene(a.scene);
+    checkImagePath(a.output); // before the work, not after it
     std::optional<Shading> shading;
     if (!a.shading.empty()) {
         shading = parseShading(a.shading);

@@ -140,6 +140,16 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"huge_image", triangleScene(), "--size 100000x100000", "limit"}),
     [](const auto& info) { return std::string(info.param.name); });
 
+TEST(Cli, OutputIntoAMissingFolderIsRefusedBeforeRendering) {
+    fs::path out = tempDir() / "no-such-folder" / "out.png";
+    CliRun r = vkshade("render '" + writeScene("mf.json", triangleScene()).string() + "' -o '" + out.string() + "'",
+                       "VKSHADE_DEVICE=no-such-gpu"); // exit 2, not the missing device's 1: refused first
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out.parent_path()));
+}
+
 TEST(Cli, MissingDeviceExitsOneAndNamesIt) {
     fs::path out = tempDir() / "nodevice.png";
     fs::remove(out);
@@ -149,5 +159,36 @@ TEST(Cli, MissingDeviceExitsOneAndNamesIt) {
     EXPECT_NE(r.err.find("no-such-gpu"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
 }
+
+// Driver failures (injected, VKSHADE_FAULT): exit 1, one line that says what
+// happened, and neither the output nor its temporary file left behind.
+struct Fault {
+    const char* name;
+    const char* plan;
+    const char* expect;
+};
+
+class CliFault : public ::testing::TestWithParam<Fault> {};
+
+TEST_P(CliFault, ExitsOneWithOneLineAndNoFile) {
+    const Fault& c = GetParam();
+    fs::path dir = tempDir() / c.name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::path out = dir / "out.png";
+    CliRun r = vkshade("render '" + source("scenes/default.json").string() + "' --size 96x64 -o '" + out.string() + "'",
+                       std::string("VKSHADE_FAULT=") + c.plan);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir)) << "no output and no temporary file";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, CliFault,
+                         ::testing::Values(Fault{"first_allocation", "alloc:1", "out of memory"},
+                                           Fault{"geometry_allocation", "alloc:4", "out of memory"},
+                                           Fault{"frame_allocation", "alloc:12", "out of memory"},
+                                           Fault{"lost_device", "lost:1", "device was lost"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 } // namespace
