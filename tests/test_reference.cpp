@@ -440,7 +440,10 @@ TEST(ImageFile, WritesWholeFilesAndReportsErrors) {
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), (dir / "out.xyz").string() + ": unsupported image format 'xyz'");
     }
-    EXPECT_THROW(writeImage(image, dir / "missing-folder" / "out.png"), RenderError);
+    // A folder that does not exist is a bad name (checkImagePath), refused before writing.
+    EXPECT_THROW(writeImage(image, dir / "missing-folder" / "out.png"), InputError);
+    EXPECT_THROW(checkImagePath(dir / "missing-folder" / "out.png"), InputError);
+    EXPECT_NO_THROW(checkImagePath(dir / "fine.exr"));
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir))
         ++files;
