@@ -104,6 +104,7 @@ public:
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
         checkStorageSize(f.width, f.height);
         resizeFrame(f.width, f.height);
+        ensureWork();
         growRangeCounts();
         setLights(f);
 
@@ -300,14 +301,18 @@ private:
         vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
-        if (!work_.buffer || workCapacity_ < std::min(imageTiles_, maxWorkCapacity())) {
-            // A first guess that fits typical frames: a few items per triangle
-            // plus every tile of the image twice; grown on overflow.
-            growWork(std::min(maxWorkCapacity(),
-                              std::max<std::size_t>({65536, geometry_.triangleCount / 4 + 2 * imageTiles_, workCapacity_})));
-        }
         width_ = width;
         height_ = height;
+    }
+
+    // The work list exists (also after a failed allocation) and holds at
+    // least one triangle's items.
+    void ensureWork() {
+        if (work_.buffer && workCapacity_ >= std::min(imageTiles_, maxWorkCapacity())) return;
+        // A first guess that fits typical frames: a few items per triangle
+        // plus every tile of the image twice; grown on overflow.
+        growWork(std::min(maxWorkCapacity(),
+                          std::max<std::size_t>({65536, geometry_.triangleCount / 4 + 2 * imageTiles_, workCapacity_})));
     }
 
     void growWork(std::size_t items) {

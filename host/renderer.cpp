@@ -157,6 +157,7 @@ std::string Renderer::deviceName() const { return impl_->ctx.properties.deviceNa
 std::string Renderer::driverInfo() const { return impl_->ctx.driverName; }
 
 void Renderer::upload(const Geometry& geometry) {
+    impl_->uploaded = false; // a failed upload leaves nothing to render until the next one succeeds
     translate([&] {
         if (impl_->copyPending) VK_CHECK(vkQueueWaitIdle(impl_->ctx.queue));
         impl_->copyPending = false;

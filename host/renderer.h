@@ -132,7 +132,8 @@ public:
     std::string deviceName() const;
     std::string driverInfo() const;
 
-    // Uploads geometry (replacing any earlier upload).
+    // Uploads geometry (replacing any earlier upload). When it throws, the
+    // earlier geometry is gone too: render after a successful upload.
     void upload(const Geometry& geometry);
 
     // Renders one frame of the uploaded geometry. Throws InputError when the

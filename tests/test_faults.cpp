@@ -22,11 +22,17 @@ struct Faults : AppDevice {
         AppDevice::TearDown();
     }
 
-    RendererOptions options(Backend backend, bool staging) const {
+    // split: caps that force several geometry batches and, in the compute
+    // backend, work-list overflows that grow the list and split setup ranges.
+    RendererOptions options(Backend backend, bool staging, bool split = false) const {
         RendererOptions o;
         o.backend = backend;
         o.external = ExternalDevice{instance, physical, device, 0, 0};
         o.forceStaging = staging;
+        if (split) {
+            o.maxBatchTriangles = 150;
+            o.maxWorkItems = 1;
+        }
         return o;
     }
 };
@@ -42,9 +48,12 @@ Frames frames() {
     f.scene = basicScene(64, 48, {0.4f, 0.6f, 2.6f});
     addObject(f.scene, Shading::Phong);
     addObject(f.scene, Shading::Flat, {0.2f, 0.6f, 0.3f});
+    addObject(f.scene, Shading::Gouraud, {0.5f, 0.5f, 0.6f});
     f.scene.objects[1].transform.translate = {0.6f, 0.0f, 0.8f};
+    f.scene.objects[2].transform.translate = {0.0f, 0.0f, -6.0f}; // a backdrop of big triangles (tile work)
     f.geometry = buildGeometry(f.scene, std::vector<Mesh>{meshOf(makeSphere(1.0f, 10, 20)),
-                                                          meshOf(makeTorus(0.5f, 0.2f, 8, 6))});
+                                                          meshOf(makeTorus(0.5f, 0.2f, 8, 6)),
+                                                          meshOf(makeSphere(4.0f, 4, 8))});
     f.a = frameFromScene(f.scene, f.geometry);
     f.b = f.a;
     f.b.width = 80;
@@ -64,12 +73,16 @@ void renderAll(Renderer& r, const Frames& f, Image& a, Image& b) {
     b = r.render(f.b);
 }
 
-void sweepAllocations(Faults& t, Backend backend, bool staging) {
+void sweepAllocations(Faults& t, Backend backend, bool staging, bool split = false) {
     const Frames f = frames();
     Image expectA, expectB;
     {
-        Renderer clean(t.options(backend, staging));
+        Renderer clean(t.options(backend, staging, split));
         renderAll(clean, f, expectA, expectB);
+        if (split) {
+            EXPECT_GT(clean.stats().batches, 2u);
+            if (backend == Backend::Compute) EXPECT_GT(clean.stats().setupRanges, clean.stats().batches);
+        }
     }
     int fired = 0;
     for (int n = 1; n < 500; ++n) {
@@ -78,7 +91,7 @@ void sweepAllocations(Faults& t, Backend backend, bool staging) {
         Image a, b;
         bool failed = false;
         try {
-            r.emplace(t.options(backend, staging));
+            r.emplace(t.options(backend, staging, split));
             renderAll(*r, f, a, b);
         } catch (const RenderError& e) {
             failed = true;
@@ -109,6 +122,12 @@ TEST_F(Faults, EveryFailedAllocationIsReportedAndRecoverableComputeStaging) {
     sweepAllocations(*this, Backend::Compute, true);
 }
 TEST_F(Faults, EveryFailedAllocationIsReportedAndRecoverableRaster) { sweepAllocations(*this, Backend::Raster, false); }
+TEST_F(Faults, EveryFailedAllocationIsReportedAndRecoverableComputeSplit) {
+    sweepAllocations(*this, Backend::Compute, false, true);
+}
+TEST_F(Faults, EveryFailedAllocationIsReportedAndRecoverableRasterSplit) {
+    sweepAllocations(*this, Backend::Raster, false, true);
+}
 
 void sweepDeviceLoss(Faults& t, Backend backend) {
     const Frames f = frames();
