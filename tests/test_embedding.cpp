@@ -13,7 +13,8 @@
 namespace vkshade::test {
 namespace {
 
-using App = AppDevice;
+// Every test runs with both backends: an application may embed either.
+class App : public AppDevice, public ::testing::WithParamInterface<Backend> {};
 
 constexpr int kW = 96, kH = 72;
 
@@ -23,7 +24,7 @@ Scene embeddedScene() {
     return s;
 }
 
-TEST_F(App, RendersFramesIntoTheApplicationsImage) {
+TEST_P(App, RendersFramesIntoTheApplicationsImage) {
     // The application's image and a host-visible buffer it reads the image through.
     VkImageCreateInfo ici = {VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ici.imageType = VK_IMAGE_TYPE_2D;
@@ -69,6 +70,7 @@ TEST_F(App, RendersFramesIntoTheApplicationsImage) {
 
     {
         RendererOptions options;
+        options.backend = GetParam();
         options.external = ExternalDevice{instance, physical, device, 0, 0};
         Renderer renderer(options);
         Scene scene = embeddedScene();
@@ -121,7 +123,9 @@ TEST_F(App, RendersFramesIntoTheApplicationsImage) {
             EXPECT_EQ(std::memcmp(expected.pixels.data(), pixels.data(), bytes), 0) << "frame " << frame;
             Image asImage{kW, kH, pixels};
             EXPECT_GT(countNonBackground(asImage, scene.background), 1000u) << "frame " << frame;
-            if (!previous.empty()) EXPECT_NE(std::memcmp(previous.data(), pixels.data(), bytes), 0);
+            if (!previous.empty()) {
+                EXPECT_NE(std::memcmp(previous.data(), pixels.data(), bytes), 0);
+            }
             previous = pixels;
         }
         EXPECT_EQ(renderer.geometryBytesUploaded(), uploaded); // no geometry re-uploaded
@@ -135,7 +139,7 @@ TEST_F(App, RendersFramesIntoTheApplicationsImage) {
     vkFreeMemory(device, imageMemory, nullptr);
 }
 
-TEST_F(App, RendersIntoTheApplicationsBufferWithAFence) {
+TEST_P(App, RendersIntoTheApplicationsBufferWithAFence) {
     const VkDeviceSize bytes = VkDeviceSize(kW) * kH * 16, offset = 256;
     VkBufferCreateInfo bci = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bci.size = bytes + offset;
@@ -151,6 +155,7 @@ TEST_F(App, RendersIntoTheApplicationsBufferWithAFence) {
     APP_CHECK(vkCreateFence(device, &fi, nullptr, &fence));
     {
         RendererOptions options;
+        options.backend = GetParam();
         options.external = ExternalDevice{instance, physical, device, 0, 0};
         Renderer renderer(options);
         Scene scene = embeddedScene();
@@ -171,6 +176,9 @@ TEST_F(App, RendersIntoTheApplicationsBufferWithAFence) {
     vkDestroyBuffer(device, buffer, nullptr);
     vkFreeMemory(device, memory, nullptr);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, App, ::testing::Values(Backend::Compute, Backend::Raster),
+                         [](const auto& info) { return std::string(toString(info.param)); });
 
 } // namespace
 } // namespace vkshade::test
