@@ -105,6 +105,7 @@ public:
         checkStorageSize(f.width, f.height);
         resizeFrame(f.width, f.height);
         ensureWork();
+        limitRanges();
         growRangeCounts();
         setLights(f);
 
@@ -155,6 +156,18 @@ private:
         std::size_t cap = std::min<std::uint64_t>(kMaxWorkItems, maxStorageBufferBytes(ctx_) / 8);
         if (split_.maxWorkItems > 0) cap = std::min<std::size_t>(cap, split_.maxWorkItems);
         return std::max(cap, imageTiles_);
+    }
+
+    // The work-item counter is 32 bits: a range may hold at most as many
+    // triangles as can each cover every tile of the image without wrapping it.
+    void limitRanges() {
+        const std::size_t most = std::max<std::size_t>(1, 0xffffffffull / std::max<std::size_t>(imageTiles_, 1));
+        if (std::all_of(ranges_.begin(), ranges_.end(), [&](const SetupRange& r) { return r.count <= most; })) return;
+        std::vector<SetupRange> next;
+        for (const SetupRange& r : ranges_)
+            for (std::uint32_t a = 0; a < r.count; a += std::uint32_t(std::min<std::size_t>(most, r.count - a)))
+                next.push_back({r.batch, r.first + a, std::uint32_t(std::min<std::size_t>(most, r.count - a))});
+        ranges_ = std::move(next);
     }
 
     // After a frame: false when every range fit; otherwise grows the list or

@@ -186,6 +186,9 @@ TEST(Sizes, MillionTrianglesIn1080pEveryModel) {
     for (Shading s : kModels) {
         Image img = r.render(frameFromScene(scene, g, s));
         for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        // 8,160 tiles at 1080p: a setup range holds at most 2^32 / 8160 = 526,344
+        // triangles (the 32-bit work counter cannot wrap), so this frame runs two.
+        EXPECT_EQ(r.stats().setupRanges, 2u);
         // The unit sphere at distance 4 with fov_y 45: a disc of radius
         // tan(asin(1/4)) / tan(22.5 deg) * 540 = 336.9 pixels, area 356,600.
         std::size_t covered = countNonBackground(img, scene.background);
