@@ -58,6 +58,9 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
             g.intermediateBytes += b.faceColor.size;
         }
+        vk::createBuffer(g.items, ctx, std::max<std::size_t>(g.itemCount, 1) * sizeof(gpu::ItemGpu),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        g.intermediateBytes += g.items.size;
     } catch (...) {
         destroyGeometry(g, ctx);
         throw;
@@ -68,6 +71,7 @@ void destroyGeometry(GpuGeometry& g, const vk::Context& ctx) {
     for (GpuBatch& b : g.batches)
         for (vk::Buffer* buf : {&b.positions, &b.normals, &b.triangles, &b.vertexOut, &b.faceColor})
             vk::destroyBuffer(*buf, ctx);
+    vk::destroyBuffer(g.items, ctx);
     g = {};
 }
 

@@ -30,10 +30,11 @@ struct GpuBatch {
 // limits allow (one batch unless the mesh is very large).
 struct GpuGeometry {
     std::vector<GpuBatch> batches;
+    vk::Buffer items; // ItemGpu per draw item (binding 4), filled each frame
     std::uint32_t triangleCount = 0;
     std::uint32_t itemCount = 0;
     std::size_t bytes = 0; // geometry buffers (positions, normals, triangles)
-    std::size_t intermediateBytes = 0; // vertexOut and faceColor
+    std::size_t intermediateBytes = 0; // vertexOut, faceColor and items
 };
 
 // Per-vertex and per-triangle bytes of the largest buffer elements, for batchLimits.
@@ -45,7 +46,8 @@ struct BatchElementBytes {
 // The largest buffer the device takes as one storage buffer and one allocation.
 std::uint64_t maxStorageBufferBytes(const vk::Context& ctx);
 
-// Uploads geometry in batches; withVertexOut allocates each batch's vertexOut.
+// Uploads geometry in batches and allocates the draw items' buffer;
+// withVertexOut allocates each batch's vertexOut.
 // maxBatchTriangles > 0 caps the triangles per batch (RendererOptions).
 void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry,
                     bool withVertexOut, std::uint64_t maxBatchTriangles);

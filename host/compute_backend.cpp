@@ -46,6 +46,19 @@ struct SetupRange {
     std::uint32_t count;
 };
 
+// Appends r cut into `pieces` consecutive ranges of (nearly) equal length.
+void splitRange(std::vector<SetupRange>& out, const SetupRange& r, std::size_t pieces) {
+    if (r.count == 0) {
+        out.push_back(r);
+        return;
+    }
+    pieces = std::clamp<std::size_t>(pieces, 1, r.count);
+    for (std::size_t k = 0; k < pieces; ++k) {
+        std::uint32_t a = std::uint32_t(r.count * k / pieces), b = std::uint32_t(r.count * (k + 1) / pieces);
+        if (b > a) out.push_back({r.batch, r.first + a, b - a});
+    }
+}
+
 void computeBarrier(VkCommandBuffer cmd, VkAccessFlags srcAccess, VkPipelineStageFlags srcStage,
                     VkAccessFlags dstAccess, VkPipelineStageFlags dstStage) {
     VkMemoryBarrier b = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -89,10 +102,7 @@ public:
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
-        vk::destroyBuffer(items_, ctx_);
         uploadGeometry(geometry_, ctx_, pool_, geometry, true, split_.maxBatchTriangles);
-        vk::createBuffer(items_, ctx_, std::max<std::size_t>(geometry_.itemCount, 1) * sizeof(ItemGpu),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         ranges_.clear();
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b)
@@ -111,7 +121,7 @@ public:
 
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
-        vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
+        vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
         stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_;
 
         // Each setup range must fit its (triangle, tile) items into the work
@@ -137,7 +147,7 @@ public:
         stats.setupRanges = ranges_.size();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
-                                  counters_.size + rangeCounts_.size + frame_.size + items_.size + lights_.size;
+                                  counters_.size + rangeCounts_.size + frame_.size + lights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return color_;
     }
@@ -164,9 +174,7 @@ private:
         const std::size_t most = std::max<std::size_t>(1, 0xffffffffull / std::max<std::size_t>(imageTiles_, 1));
         if (std::all_of(ranges_.begin(), ranges_.end(), [&](const SetupRange& r) { return r.count <= most; })) return;
         std::vector<SetupRange> next;
-        for (const SetupRange& r : ranges_)
-            for (std::uint32_t a = 0; a < r.count; a += std::uint32_t(std::min<std::size_t>(most, r.count - a)))
-                next.push_back({r.batch, r.first + a, std::uint32_t(std::min<std::size_t>(most, r.count - a))});
+        for (const SetupRange& r : ranges_) splitRange(next, r, (r.count + most - 1) / most);
         ranges_ = std::move(next);
     }
 
@@ -191,11 +199,7 @@ private:
             if (range.count == 1)
                 throw std::logic_error("one triangle made more work items than the image has tiles");
             // Pieces that each fit if the items spread evenly, with room to spare.
-            std::size_t pieces = std::min<std::size_t>(range.count, 2 * ((counts[r] + workCapacity_ - 1) / workCapacity_));
-            for (std::size_t k = 0; k < pieces; ++k) {
-                std::uint32_t a = std::uint32_t(range.count * k / pieces), b = std::uint32_t(range.count * (k + 1) / pieces);
-                if (b > a) next.push_back({range.batch, range.first + a, b - a});
-            }
+            splitRange(next, range, 2 * ((counts[r] + workCapacity_ - 1) / workCapacity_));
         }
         ranges_ = std::move(next);
         growRangeCounts();
@@ -355,7 +359,7 @@ private:
         for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
             const GpuBatch& batch = geometry_.batches[s];
             std::array<const vk::Buffer*, kBindingCount> b{};
-            bindBatch(b, batch, frame_, items_, lights_);
+            bindBatch(b, batch, frame_, geometry_.items, lights_);
             b[kBindingVisibility] = &visibility_;
             b[kBindingWork] = &work_;
             b[kBindingCounters] = &counters_;
@@ -367,7 +371,7 @@ private:
 
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
-        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &items_, &lights_, &visibility_, &work_, &color_})
+        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &visibility_, &work_, &color_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -385,7 +389,7 @@ private:
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
-    vk::Buffer frame_, counters_, rangeCounts_, items_, lights_, visibility_, work_, color_;
+    vk::Buffer frame_, counters_, rangeCounts_, lights_, visibility_, work_, color_;
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;

@@ -297,12 +297,9 @@ class RasterBackend final : public BackendImpl {
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
-        vk::destroyBuffer(items_, ctx_);
         std::uint64_t cap = split_.maxBatchTriangles > 0 ? std::min<std::uint64_t>(split_.maxBatchTriangles, kMaxDrawTriangles)
                                                          : kMaxDrawTriangles;
         uploadGeometry(geometry_, ctx_, pool_, geometry, false, cap);
-        vk::createBuffer(items_, ctx_, std::max<std::size_t>(geometry_.itemCount, 1) * sizeof(ItemGpu),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         descriptorsDirty_ = true;
     }
@@ -324,7 +321,7 @@ class RasterBackend final : public BackendImpl {
         for (const GpuBatch& b : geometry_.batches) vertices += b.vertexCount;
         FrameGpu frame = makeFrameGpu(f, vertices, geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
-        vk::uploadBuffer(ctx_, pool_, items_, items.data(), items.size() * sizeof(ItemGpu));
+        vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
         vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
         stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + sizeof frame;
         if (descriptorsDirty_) writeDescriptors();
@@ -342,7 +339,7 @@ class RasterBackend final : public BackendImpl {
         stats.setupRanges = 0;
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
-                                  frame_.size + items_.size + lights_.size;
+                                  frame_.size + lights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return pixels_;
     }
@@ -460,7 +457,7 @@ class RasterBackend final : public BackendImpl {
     void writeDescriptors() {
         for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
             std::array<const vk::Buffer*, kRasterBindings> b{};
-            bindBatch(b, geometry_.batches[s], frame_, items_, lights_); // vertexOut: unused here
+            bindBatch(b, geometry_.batches[s], frame_, geometry_.items, lights_); // vertexOut: unused here
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -469,7 +466,7 @@ class RasterBackend final : public BackendImpl {
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         destroyFrame();
-        for (vk::Buffer* b : {&frame_, &items_, &lights_})
+        for (vk::Buffer* b : {&frame_, &lights_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -500,7 +497,7 @@ class RasterBackend final : public BackendImpl {
     Attachment color_, depth_;
     vk::Timer timer_;
     GpuGeometry geometry_;
-    vk::Buffer frame_, items_, lights_;
+    vk::Buffer frame_, lights_;
     vk::Buffer pixels_; // the colour image copied out: width * height vec4, row 0 first
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t lightBytes_ = 0;

@@ -81,7 +81,9 @@ void sweepAllocations(Faults& t, Backend backend, bool staging, bool split = fal
         renderAll(clean, f, expectA, expectB);
         if (split) {
             EXPECT_GT(clean.stats().batches, 2u);
-            if (backend == Backend::Compute) EXPECT_GT(clean.stats().setupRanges, clean.stats().batches);
+            if (backend == Backend::Compute) {
+                EXPECT_GT(clean.stats().setupRanges, clean.stats().batches);
+            }
         }
     }
     int fired = 0;

@@ -95,8 +95,9 @@ TEST_P(Split, SameBitsAsOneBatch) {
     const FrameStats& stats = r.stats();
     const std::size_t triangles = w.geometry.triangles.size();
     EXPECT_EQ(stats.batches, (triangles + kBatchTriangles - 1) / kBatchTriangles);
-    if (c.backend == Backend::Compute && !c.nearCut)
+    if (c.backend == Backend::Compute && !c.nearCut) {
         EXPECT_GT(stats.setupRanges, stats.batches) << "the torus's big triangles should overflow the work list";
+    }
     dumpImage(image, caseName({c, 0}));
 
     ASSERT_EQ(image.pixels.size(), expected.pixels.size());
