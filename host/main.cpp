@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     RenderArgs r;
-    CLI::App* render = app.add_subcommand("render", "Render a scene file (scene format v1) to an image");
-    render->add_option("scene", r.scene, "Scene file (JSON, scene format v1)")->required();
+    CLI::App* render = app.add_subcommand("render", "Render a scene file (scene format v1, see docs/scene-format.md) to an image");
+    render->add_option("scene", r.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
     render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
     render->add_option("--shading", r.shading, "Override every object's shading: constant, flat, gouraud, phong");
     render->add_option("--size", r.size, "Override the image size, WIDTHxHEIGHT");
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
                                                   "shading models (table on stdout, progress on stderr)");
     bench->add_option("--triangles", b.triangles, "Generated triangle counts, e.g. 1K,16K,1M (K = 1024, M = 1048576; "
                                                   "default 1K,16K,256K,1M,4M)");
-    bench->add_option("--mesh", b.mesh, "Generated mesh: sphere (default) or torus");
+    bench->add_option("--mesh", b.mesh, "Generated mesh: sphere (default), torus, or fullscreen (one triangle covering the image)");
     bench->add_option("--scene", b.scene, "Benchmark a scene file's geometry, camera and lights instead");
     bench->add_option("--size", b.sizes, "Image sizes, e.g. 512x512,1920x1080 (default 512x512,1920x1080,3840x2160)");
     bench->add_option("--shading", b.shading, "Shading models (default constant,flat,gouraud,phong)");

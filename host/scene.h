@@ -1,4 +1,4 @@
-// The scene file format v1 (shared/spec/scene-v1.md) as plain data.
+// The scene file format v1 (docs/scene-format.md) as plain data.
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// The CPU reference: shared/spec/scene-v1.md written out as plainly as possible.
+// The CPU reference: docs/scene-format.md written out as plainly as possible.
 //
 // For each triangle in draw order: transform to clip space, clip against the near
 // and far planes, snap to the 1/256-pixel grid, test every pixel centre in the

@@ -1,4 +1,4 @@
-// The scalar CPU reference renderer: the image shared/spec/scene-v1.md defines,
+// The scalar CPU reference renderer: the image docs/scene-format.md defines,
 // computed in double precision, one triangle and one pixel at a time.
 #pragma once
 

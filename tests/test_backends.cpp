@@ -251,7 +251,7 @@ INSTANTIATE_TEST_SUITE_P(Matrix, Backends, ::testing::ValuesIn(kMeshes),
 // A ground plane that runs off the image on every side and behind the camera:
 // its triangles are clipped by the near plane and by x and y planes, where
 // Mesa 22.3's noperspective outputs go wrong (the raster backend interpolates
-// (V w, w) instead; shared/PLATFORM.md).
+// (V w, w) instead; see shaders/draw.h).
 TEST(RasterClipping, GroundPlaneRunningBehindTheCamera) {
     for (Shading s : {Shading::Gouraud, Shading::Phong})
         for (Interpolation i : {Interpolation::Screen, Interpolation::Perspective}) {

@@ -2,7 +2,7 @@
 // triangles far outside the view or behind the eye, coordinates around 1e30,
 // a ground plane that runs off the image and behind the camera. Every output
 // pixel must be finite, and the image must agree with the CPU reference
-// (shared/spec/scene-v1.md, "Agreement between renderers") wherever the
+// (docs/scene-format.md, "Agreement between renderers") wherever the
 // reference is meaningful; elsewhere every pixel must be the background or
 // within the range of the object's lighting.
 #include <algorithm>

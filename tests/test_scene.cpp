@@ -1,4 +1,4 @@
-// Scene file parsing (shared/spec/scene-v1.md) and the camera matrices.
+// Scene file parsing (docs/scene-format.md) and the camera matrices.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
