@@ -18,16 +18,20 @@ std::uint64_t maxStorageBufferBytes(const vk::Context& ctx) {
 }
 
 void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry,
-                    bool withVertexOut, std::uint64_t maxBatchTriangles) {
+                    GeometryUse use, std::uint64_t maxBatchTriangles) {
     if (geometry.positions.size() >= (1ull << 32) || geometry.triangles.size() >= (1ull << 32) - 1)
         throw InputError("geometry: more than 2^32 vertices or triangles");
     destroyGeometry(g, ctx);
     g.triangleCount = std::uint32_t(geometry.triangles.size());
     g.itemCount = std::uint32_t(geometry.items.size());
 
-    const std::uint32_t vertexBytes = withVertexOut ? sizeof(gpu::VertexOut) : sizeof(glm::vec4);
-    const BatchLimits limits = batchLimits(maxStorageBufferBytes(ctx), vertexBytes, sizeof(glm::uvec4),
-                                           maxBatchTriangles);
+    const bool compute = use == GeometryUse::Compute;
+    const std::uint32_t vertexBytes = compute ? sizeof(gpu::VertexOut) : sizeof(glm::vec4);
+    const std::uint32_t triangleBytes = compute ? sizeof(glm::uvec4) : kRasterFlatBytes;
+    const BatchLimits limits =
+        batchLimits(maxStorageBufferBytes(ctx), vertexBytes, triangleBytes, maxBatchTriangles);
+    const VkBufferUsageFlags vertexUsage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | (compute ? 0 : VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     const std::vector<BatchPlan> plans = planBatches(geometry, limits);
     std::vector<std::uint32_t> scratch;
     try {
@@ -41,22 +45,33 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
             if (data.positions.empty()) data.positions.push_back(glm::vec4(0.0f));
             if (data.normals.empty()) data.normals.push_back(glm::vec4(0.0f));
             if (data.triangles.empty()) data.triangles.push_back(glm::uvec4(0));
-            auto make = [&](vk::Buffer& buf, const void* bytes, std::size_t size) {
-                vk::createBuffer(buf, ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            for (std::uint32_t t = 0; t < plan.triangleCount; ++t) {
+                std::uint32_t item = data.triangles[t].w;
+                if (b.runs.empty() || b.runs.back().item != item) b.runs.push_back({item, t, 0});
+                b.runs.back().count++;
+            }
+            auto make = [&](vk::Buffer& buf, const void* bytes, std::size_t size, VkBufferUsageFlags usage) {
+                vk::createBuffer(buf, ctx, size, usage, vk::MemoryUse::Device);
                 vk::uploadBuffer(ctx, pool, buf, bytes, size);
                 g.bytes += size;
             };
-            make(b.positions, data.positions.data(), data.positions.size() * sizeof(glm::vec4));
-            make(b.normals, data.normals.data(), data.normals.size() * sizeof(glm::vec4));
-            make(b.triangles, data.triangles.data(), data.triangles.size() * sizeof(glm::uvec4));
-            if (withVertexOut) {
+            make(b.positions, data.positions.data(), data.positions.size() * sizeof(glm::vec4), vertexUsage);
+            make(b.normals, data.normals.data(), data.normals.size() * sizeof(glm::vec4), vertexUsage);
+            make(b.triangles, data.triangles.data(), data.triangles.size() * sizeof(glm::uvec4),
+                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+            if (compute) {
                 vk::createBuffer(b.vertexOut, ctx, data.positions.size() * sizeof(gpu::VertexOut),
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-                g.intermediateBytes += b.vertexOut.size;
+                vk::createBuffer(b.faceColor, ctx, data.triangles.size() * sizeof(glm::vec4),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+                g.intermediateBytes += b.vertexOut.size + b.faceColor.size;
+            } else {
+                std::vector<std::uint32_t> indices(3 * data.triangles.size());
+                for (std::size_t t = 0; t < data.triangles.size(); ++t)
+                    for (int k = 0; k < 3; ++k) indices[3 * t + k] = data.triangles[t][k];
+                make(b.indices, indices.data(), indices.size() * sizeof(std::uint32_t),
+                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
             }
-            vk::createBuffer(b.faceColor, ctx, data.triangles.size() * sizeof(glm::vec4),
-                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-            g.intermediateBytes += b.faceColor.size;
         }
         vk::createBuffer(g.items, ctx, std::max<std::size_t>(g.itemCount, 1) * sizeof(gpu::ItemGpu),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
@@ -69,7 +84,7 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
 
 void destroyGeometry(GpuGeometry& g, const vk::Context& ctx) {
     for (GpuBatch& b : g.batches)
-        for (vk::Buffer* buf : {&b.positions, &b.normals, &b.triangles, &b.vertexOut, &b.faceColor})
+        for (vk::Buffer* buf : {&b.positions, &b.normals, &b.triangles, &b.indices, &b.vertexOut, &b.faceColor})
             vk::destroyBuffer(*buf, ctx);
     vk::destroyBuffer(g.items, ctx);
     g = {};
@@ -83,7 +98,7 @@ void bindBatch(std::span<const vk::Buffer*> b, const GpuBatch& batch, const vk::
     b[gpu::kBindingTriangles] = &batch.triangles;
     b[gpu::kBindingItems] = &items;
     b[gpu::kBindingLights] = &lights;
-    b[gpu::kBindingVertexOut] = batch.vertexOut.buffer ? &batch.vertexOut : &batch.faceColor;
+    b[gpu::kBindingVertexOut] = &batch.vertexOut;
     b[gpu::kBindingFaceColor] = &batch.faceColor;
 }
 

@@ -13,18 +13,34 @@
 
 namespace vkshade {
 
+// A run of consecutive triangles of one batch that belong to one draw item.
+struct DrawRun {
+    std::uint32_t item = 0;
+    std::uint32_t first = 0; // local index of the run's first triangle
+    std::uint32_t count = 0;
+};
+
 // One batch of the geometry on the device (bindings 1-3 and 6-7 of config.h),
 // its vertex indices local to the batch (host/batches.h).
 struct GpuBatch {
-    vk::Buffer positions; // vec4: world xyz, w = draw item (uint bits)
-    vk::Buffer normals;   // vec4: world unit normal
+    vk::Buffer positions; // vec4: world xyz, w = draw item (uint bits); also a vertex buffer (raster)
+    vk::Buffer normals;   // vec4: world unit normal; also a vertex buffer (raster)
     vk::Buffer triangles; // uvec4: i0, i1, i2 (local), draw item
+    vk::Buffer indices;   // uint32 i0, i1, i2 per triangle: the index buffer (raster backend only)
     vk::Buffer vertexOut; // VertexOut per vertex (compute backend only)
-    vk::Buffer faceColor; // vec4 per triangle: flat shading's colour
+    vk::Buffer faceColor; // vec4 per triangle: flat shading's colour (compute backend only)
+    std::vector<DrawRun> runs; // the batch's triangles by draw item, in order
     std::uint32_t firstTriangle = 0; // global index of local triangle 0
     std::uint32_t triangleCount = 0;
     std::uint32_t vertexCount = 0;
 };
+
+// Which backend the geometry is for: the compute backend's batches hold
+// vertexOut and faceColor; the raster backend's hold an index buffer, their
+// vertices are vertex buffers, and their size leaves room for the flat
+// stream (kRasterFlatBytes a triangle, draw.h) in one storage buffer.
+enum class GeometryUse { Compute, Raster };
+inline constexpr std::uint32_t kRasterFlatBytes = 3 * 2 * sizeof(glm::vec4);
 
 // Geometry on the device, uploaded once, in batches that the device's buffer
 // limits allow (one batch unless the mesh is very large).
@@ -46,16 +62,14 @@ struct BatchElementBytes {
 // The largest buffer the device takes as one storage buffer and one allocation.
 std::uint64_t maxStorageBufferBytes(const vk::Context& ctx);
 
-// Uploads geometry in batches and allocates the draw items' buffer;
-// withVertexOut allocates each batch's vertexOut.
-// maxBatchTriangles > 0 caps the triangles per batch (RendererOptions).
+// Uploads geometry in batches for one backend and allocates the draw items'
+// buffer. maxBatchTriangles > 0 caps the triangles per batch (RendererOptions).
 void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, const Geometry& geometry,
-                    bool withVertexOut, std::uint64_t maxBatchTriangles);
+                    GeometryUse use, std::uint64_t maxBatchTriangles);
 void destroyGeometry(GpuGeometry& g, const vk::Context& ctx);
 
 // Points bindings 0-7 of config.h (frame, geometry, items, lights, vertexOut,
-// faceColor) at a batch's buffers and the frame's; a batch without vertexOut
-// binds its face colours there (that binding is then unused).
+// faceColor) at a batch's buffers and the frame's (compute backend).
 void bindBatch(std::span<const vk::Buffer*> bindings, const GpuBatch& batch, const vk::Buffer& frame,
                const vk::Buffer& items, const vk::Buffer& lights);
 

@@ -102,7 +102,7 @@ public:
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
-        uploadGeometry(geometry_, ctx_, pool_, geometry, true, split_.maxBatchTriangles);
+        uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Compute, split_.maxBatchTriangles);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         ranges_.clear();
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b)

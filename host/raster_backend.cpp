@@ -1,9 +1,14 @@
 // The raster backend: Vulkan's own graphics pipeline on the same device, the
-// oracle and baseline for the compute pipeline. A compute pre-pass lights
-// flat facets (facets.comp); one non-indexed draw of 3 vertices per triangle
-// pulls the geometry from the same storage buffers (draw.vert, draw.frag)
-// into an offscreen R32G32B32A32_SFLOAT colour and D32_SFLOAT depth
-// attachment; the colour image is copied to a buffer and read back.
+// oracle and baseline for the compute pipeline, written as a graphics
+// programmer would for it. One draw per run of a draw item's triangles, in
+// triangle order: indexed, from vertex buffers (positions, normals), with the
+// item's material in push constants and a pipeline specialized for its
+// shading model and interpolation (draw.h). Flat items are drawn from a
+// non-indexed stream that a compute pre-pass (facets.comp) writes with the
+// facet colour at every corner. The target is an offscreen
+// R32G32B32A32_SFLOAT colour and D32_SFLOAT depth attachment; the colour
+// image is copied to a buffer and read back.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -26,15 +31,19 @@ using namespace gpu;
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
-// Bindings 0 to kBindingFaceColor of config.h; the passes here leave
-// kBindingVertexOut unused, and it is pointed at the face colours.
-constexpr std::uint32_t kRasterBindings = kBindingFaceColor + 1;
+// Bindings 0 to kBindingUniformLights of config.h. kBindingVertexOut is
+// unused here (pointed at the triangles); kBindingFaceColor holds the batch's
+// flat stream once a frame needs it (the triangles until then).
+constexpr std::uint32_t kRasterBindings = kBindingUniformLights + 1;
 constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
     std::array<VkDescriptorType, kRasterBindings> t{};
     t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     t[kBindingFrame] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    t[kBindingUniformLights] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     return t;
 }();
+constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(ItemGpu));
+constexpr std::size_t kUniformLightBytes = kMaxUniformLights * sizeof(LightGpu);
 constexpr VkShaderStageFlags kStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 
@@ -170,26 +179,62 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     return pass;
 }
 
-// The draw pipeline: no vertex inputs (vertex pulling), triangle lists, depth
-// clamp off, the given cull mode with counter-clockwise front faces (the
-// projection flips y, so a facet the viewer sees counter-clockwise has positive
-// Vulkan area), one sample, depth test LESS with writes (equal depth keeps the
-// first triangle; depth 1 fails against the clear value 1), no blending.
-// Viewport and scissor are dynamic, so one pipeline serves every image size.
+// What a draw pipeline is specialized for (draw.h's constants 0-2) and its cull mode.
+struct DrawKey {
+    std::uint32_t model = kShadingConstant;
+    std::uint32_t interpolation = kInterpolationScreen;
+    VkBool32 storageLights = VK_FALSE;
+    Cull cull = Cull::None;
+    std::size_t index() const {
+        return ((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 2 + (cull == Cull::Back);
+    }
+};
+constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 2;
+
+// The draw pipeline of one key: vertex inputs as draw.h describes (flat: one
+// stream of 32-byte corners; otherwise positions at binding 0 and normals at
+// binding 1, 16 bytes a vertex, xyz read), triangle lists, depth clamp off,
+// the key's cull mode with counter-clockwise front faces (the projection
+// flips y, so a facet the viewer sees counter-clockwise has positive Vulkan
+// area), one sample, depth test LESS with writes (equal depth keeps the first
+// triangle; depth 1 fails against the clear value 1), no blending. Viewport
+// and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
-                              VkShaderModule vert, VkShaderModule frag, VkCullModeFlags cull) {
+                              VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
+    const std::uint32_t constants[3] = {key.model, key.interpolation, key.storageLights};
+    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
+    VkSpecializationInfo spec = {3, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
     stages[0].module = vert;
     stages[0].pName = "main";
+    stages[0].pSpecializationInfo = &spec;
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = frag;
     stages[1].pName = "main";
+    stages[1].pSpecializationInfo = &spec;
 
+    VkVertexInputBindingDescription bindings[2] = {{0, 16, VK_VERTEX_INPUT_RATE_VERTEX},
+                                                   {1, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
+    VkVertexInputAttributeDescription attributes[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                       {1, 1, VK_FORMAT_R32G32B32_SFLOAT, 0}};
+    std::uint32_t bindingCount = 2;
+    if (key.model == kShadingFlat) { // one stream: position, then colour
+        bindings[0].stride = kRasterFlatBytes / 3;
+        attributes[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 16};
+        bindingCount = 1;
+    } else if (key.model == kShadingConstant) { // location 1 is unused: fed from the positions
+        attributes[1].binding = 0;
+        bindingCount = 1;
+    }
     VkPipelineVertexInputStateCreateInfo vertexInput = {
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertexInput.vertexBindingDescriptionCount = bindingCount;
+    vertexInput.pVertexBindingDescriptions = bindings;
+    vertexInput.vertexAttributeDescriptionCount = 2;
+    vertexInput.pVertexAttributeDescriptions = attributes;
     VkPipelineInputAssemblyStateCreateInfo assembly = {
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -202,7 +247,7 @@ VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, V
     raster.depthClampEnable = VK_FALSE;
     raster.rasterizerDiscardEnable = VK_FALSE;
     raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.cullMode = cull;
+    raster.cullMode = key.cull == Cull::Back ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     raster.depthBiasEnable = VK_FALSE;
     raster.lineWidth = 1.0f;
@@ -279,13 +324,15 @@ class RasterBackend final : public BackendImpl {
             poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
             poolInfo.queueFamilyIndex = ctx.queueFamily;
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
-            vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, sizeof(PassPush));
+            vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, kPushBytes);
             vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
             renderPass_ = createRenderPass(ctx);
             vk::createTimer(timer_, ctx, 8);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                             vk::MemoryUse::Device);
+            vk::createBuffer(uniformLights_, ctx, kUniformLightBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
         } catch (...) {
             destroy();
@@ -297,9 +344,11 @@ class RasterBackend final : public BackendImpl {
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
+        destroyFlatStreams();
         std::uint64_t cap = split_.maxBatchTriangles > 0 ? std::min<std::uint64_t>(split_.maxBatchTriangles, kMaxDrawTriangles)
                                                          : kMaxDrawTriangles;
-        uploadGeometry(geometry_, ctx_, pool_, geometry, false, cap);
+        uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Raster, cap);
+        flat_.resize(geometry_.batches.size());
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         descriptorsDirty_ = true;
     }
@@ -314,22 +363,20 @@ class RasterBackend final : public BackendImpl {
                              std::to_string(limits.maxFramebufferWidth) + "x" +
                              std::to_string(limits.maxFramebufferHeight));
         resizeFrame(std::uint32_t(f.width), std::uint32_t(f.height));
+        std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         setLights(f);
-        VkPipeline pipeline = pipelineFor(f.cull);
+        createFlatStreams(f);
 
         std::uint32_t vertices = 0;
         for (const GpuBatch& b : geometry_.batches) vertices += b.vertexCount;
         FrameGpu frame = makeFrameGpu(f, vertices, geometry_.triangleCount);
-        std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
         vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
-        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + sizeof frame;
+        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + uniformLightBytes_ + sizeof frame;
         if (descriptorsDirty_) writeDescriptors();
+        prepareDrawPipelines(f);
 
-        bool anyFlat = false;
-        for (Shading s : f.shading)
-            anyFlat = anyFlat || s == Shading::Flat;
-        vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd, f, pipeline, anyFlat); });
+        vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd, f, items); });
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_))
             stats.passes.push_back({p.name, p.ms});
@@ -339,33 +386,53 @@ class RasterBackend final : public BackendImpl {
         stats.setupRanges = 0;
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
-                                  frame_.size + lights_.size;
+                                  frame_.size + lights_.size + uniformLights_.size;
+        for (const vk::Buffer& s : flat_) stats.intermediateBytes += s.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return pixels_;
     }
 
   private:
-    void record(VkCommandBuffer cmd, const FrameParams& f, VkPipeline pipeline, bool anyFlat) {
+    static bool isFlat(const FrameParams& f, const DrawRun& run) { return f.shading[run.item] == Shading::Flat; }
+
+    DrawKey keyFor(const FrameParams& f, const DrawRun& run) const {
+        DrawKey k;
+        k.model = std::uint32_t(f.shading[run.item]);
+        k.interpolation = f.interpolation == Interpolation::Perspective ? kInterpolationPerspective
+                                                                         : kInterpolationScreen;
+        k.storageLights = f.lights.size() > kMaxUniformLights ? VK_TRUE : VK_FALSE;
+        k.cull = f.cull;
+        return k;
+    }
+
+    void record(VkCommandBuffer cmd, const FrameParams& f, const std::vector<ItemGpu>& items) {
         vk::timerBegin(timer_, cmd);
 
-        // Facets: the previous frame's fragment reads of faceColor finish before
-        // this frame's writes; the writes are visible to this frame's fragments.
-        if (anyFlat && geometry_.triangleCount > 0) {
-            memoryBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                          0);
+        // Facets, over the flat runs only: the previous frame's vertex fetches
+        // from the streams finish before this frame's writes, which are
+        // visible to this frame's vertex input.
+        bool anyFlat = false;
+        for (const GpuBatch& batch : geometry_.batches)
+            for (const DrawRun& run : batch.runs) anyFlat = anyFlat || isFlat(f, run);
+        if (anyFlat) {
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, facets_.pipeline);
             for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
-                const GpuBatch& batch = geometry_.batches[b];
-                if (batch.triangleCount == 0) continue;
-                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b],
-                                        0, nullptr);
-                vk::Groups1D groups = vk::groups1D(ctx_, facets_, batch.triangleCount);
-                PassPush push = {batch.triangleCount, 0, groups.stride, batch.firstTriangle, 0};
-                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
-                vk::dispatch1D(cmd, groups);
+                bool bound = false;
+                for (const DrawRun& run : geometry_.batches[b].runs) {
+                    if (!isFlat(f, run)) continue;
+                    if (!bound)
+                        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1,
+                                                &layout_.sets[b], 0, nullptr);
+                    bound = true;
+                    vk::Groups1D groups = vk::groups1D(ctx_, facets_, run.count);
+                    PassPush push = {run.count, run.first, groups.stride, geometry_.batches[b].firstTriangle, 0};
+                    vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+                    vk::dispatch1D(cmd, groups);
+                }
             }
             memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+                          VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT);
         }
         vk::timerMark(timer_, cmd, "facets");
 
@@ -383,15 +450,35 @@ class RasterBackend final : public BackendImpl {
         VkRect2D scissor = {{0, 0}, {width_, height_}};
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        // One draw per batch, in order: triangle t of a batch is vertices 3t,
-        // 3t + 1, 3t + 2, so primitive order is triangle order (the depth tie-break).
+        // One draw per run, runs and batches in order: primitive order is
+        // triangle order (the depth tie-break). Indexed runs draw indices
+        // 3 first .. 3 (first + count) - 1; flat runs the same vertices of the stream.
+        VkPipeline bound = VK_NULL_HANDLE;
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             if (batch.triangleCount == 0) continue;
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.sets[b], 0,
                                     nullptr);
-            vkCmdDraw(cmd, 3 * batch.triangleCount, 1, 0, 0);
+            vkCmdBindIndexBuffer(cmd, batch.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+            int vertexInput = -1; // 0: positions and normals, 1: flat stream
+            for (const DrawRun& run : batch.runs) {
+                VkPipeline pipeline = pipelines_[keyFor(f, run).index()];
+                if (pipeline != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+                bound = pipeline;
+                const int input = isFlat(f, run) ? 1 : 0;
+                if (input != vertexInput) {
+                    VkBuffer buffers[2] = {batch.positions.buffer, batch.normals.buffer};
+                    if (input == 1) buffers[0] = flat_[b].buffer;
+                    VkDeviceSize offsets[2] = {0, 0};
+                    vkCmdBindVertexBuffers(cmd, 0, input == 1 ? 1 : 2, buffers, offsets);
+                    vertexInput = input;
+                }
+                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof(ItemGpu), &items[run.item]);
+                if (input == 1)
+                    vkCmdDraw(cmd, 3 * run.count, 1, 3 * run.first, 0);
+                else
+                    vkCmdDrawIndexed(cmd, 3 * run.count, 1, 3 * run.first, 0, 0);
+            }
         }
         vkCmdEndRenderPass(cmd);
         vk::timerMark(timer_, cmd, "draw");
@@ -409,12 +496,34 @@ class RasterBackend final : public BackendImpl {
         vk::timerMark(timer_, cmd, "copy");
     }
 
-    VkPipeline pipelineFor(Cull cull) {
-        std::size_t k = cull == Cull::Back ? 1 : 0;
-        if (!pipelines_[k])
-            pipelines_[k] = createDrawPipeline(ctx_, layout_.layout, renderPass_, vert_, frag_,
-                                               k ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE);
-        return pipelines_[k];
+    // Creates the pipelines this frame's runs use (once each, kept for later frames).
+    void prepareDrawPipelines(const FrameParams& f) {
+        for (const GpuBatch& batch : geometry_.batches)
+            for (const DrawRun& run : batch.runs) {
+                DrawKey key = keyFor(f, run);
+                VkPipeline& p = pipelines_[key.index()];
+                if (!p) p = createDrawPipeline(ctx_, layout_.layout, renderPass_, vert_, frag_, key);
+            }
+    }
+
+    // The flat stream of every batch with a flat run this frame (kept for later frames).
+    void createFlatStreams(const FrameParams& f) {
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+            const GpuBatch& batch = geometry_.batches[b];
+            if (flat_[b].buffer) continue;
+            bool needed = false;
+            for (const DrawRun& run : batch.runs) needed = needed || isFlat(f, run);
+            if (!needed) continue;
+            vk::createBuffer(flat_[b], ctx_, VkDeviceSize(batch.triangleCount) * kRasterFlatBytes,
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                             vk::MemoryUse::Device);
+            descriptorsDirty_ = true;
+        }
+    }
+
+    void destroyFlatStreams() {
+        for (vk::Buffer& s : flat_) vk::destroyBuffer(s, ctx_);
+        flat_.clear();
     }
 
     void resizeFrame(std::uint32_t width, std::uint32_t height) {
@@ -450,14 +559,30 @@ class RasterBackend final : public BackendImpl {
         width_ = height_ = 0;
     }
 
+    // Lights: all of them in the storage buffer (the facet pass, and the
+    // pipelines for more than kMaxUniformLights), the first kMaxUniformLights
+    // in the uniform array (the draws' usual source).
     void setLights(const FrameParams& f) {
         if (uploadLights(ctx_, pool_, lights_, f, lightBytes_)) descriptorsDirty_ = true;
+        std::vector<LightGpu> data = makeLightsGpu(f);
+        data.resize(std::min<std::size_t>(data.size(), kMaxUniformLights));
+        uniformLightBytes_ = data.size() * sizeof(LightGpu);
+        vk::uploadBuffer(ctx_, pool_, uniformLights_, data.data(), uniformLightBytes_);
     }
 
     void writeDescriptors() {
         for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
+            const GpuBatch& batch = geometry_.batches[s];
             std::array<const vk::Buffer*, kRasterBindings> b{};
-            bindBatch(b, geometry_.batches[s], frame_, geometry_.items, lights_); // vertexOut: unused here
+            b[kBindingFrame] = &frame_;
+            b[kBindingPositions] = &batch.positions;
+            b[kBindingNormals] = &batch.normals;
+            b[kBindingTriangles] = &batch.triangles;
+            b[kBindingItems] = &geometry_.items;
+            b[kBindingLights] = &lights_;
+            b[kBindingVertexOut] = &batch.triangles; // unused
+            b[kBindingFaceColor] = flat_[s].buffer ? &flat_[s] : &batch.triangles;
+            b[kBindingUniformLights] = &uniformLights_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -466,7 +591,8 @@ class RasterBackend final : public BackendImpl {
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         destroyFrame();
-        for (vk::Buffer* b : {&frame_, &lights_})
+        destroyFlatStreams();
+        for (vk::Buffer* b : {&frame_, &lights_, &uniformLights_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -492,15 +618,16 @@ class RasterBackend final : public BackendImpl {
     vk::Program facets_;
     VkShaderModule vert_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
     VkRenderPass renderPass_ = VK_NULL_HANDLE;
-    VkPipeline pipelines_[2] = {}; // cull none, cull back; created on first use
+    VkPipeline pipelines_[kDrawKeys] = {}; // by DrawKey::index(); created on first use
     VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
     Attachment color_, depth_;
     vk::Timer timer_;
     GpuGeometry geometry_;
-    vk::Buffer frame_, lights_;
+    std::vector<vk::Buffer> flat_; // per batch: the flat stream (draw.h), once a frame has flat items
+    vk::Buffer frame_, lights_, uniformLights_;
     vk::Buffer pixels_; // the colour image copied out: width * height vec4, row 0 first
     std::uint32_t width_ = 0, height_ = 0;
-    std::size_t lightBytes_ = 0;
+    std::size_t lightBytes_ = 0, uniformLightBytes_ = 0;
     bool descriptorsDirty_ = true;
 };
 

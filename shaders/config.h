@@ -67,6 +67,14 @@ VKSHADE_CONST(uint, kBindingCounters, 10u);  // Counters
 VKSHADE_CONST(uint, kBindingColor, 11u);     // vec4 per pixel: linear RGB
 VKSHADE_CONST(uint, kBindingCount, 12u);
 
+// The raster backend's set: bindings 0-7 as above (its binding 7 holds the
+// flat stream, see draw.h), then the lights again as a uniform array, which
+// its fragment shaders read without storage-buffer access. 256 lights are
+// 12 KiB, within the 16 KiB maxUniformBufferRange every Vulkan device has;
+// a scene with more lights uses pipelines that read binding 5 instead.
+VKSHADE_CONST(uint, kBindingUniformLights, 8u);
+VKSHADE_CONST(uint, kMaxUniformLights, 256u);
+
 #ifdef __cplusplus
 } // namespace vkshade::gpu
 #endif

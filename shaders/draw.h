@@ -1,6 +1,10 @@
-// What the raster backend's vertex and fragment shaders share: the read-only
-// part of the descriptor set (bindings in config.h; the graphics stages write
-// no buffer) and the varyings between them.
+// What the raster backend's vertex and fragment shaders share: the uniform
+// part of the descriptor set (bindings in config.h), the draw's material in
+// push constants, the pipeline's specialization, and the varyings.
+//
+// One pipeline per shading model, interpolation mode and light source
+// (specialization constants 0-2), so that a draw carries only its model's
+// code: lavapipe pays for every instruction a shader contains, run or not.
 //
 // Interpolation: `perspective` is Vulkan's default perspective-correct
 // interpolation of V. `screen` (linear in window coordinates) does not use
@@ -16,17 +20,44 @@
 #include "config.h"
 #include "types.h"
 
-layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
-layout(set = 0, binding = kBindingPositions, std430) readonly buffer Positions { vec4 positions[]; };
-layout(set = 0, binding = kBindingNormals, std430) readonly buffer Normals { vec4 normals[]; };
-layout(set = 0, binding = kBindingTriangles, std430) readonly buffer Triangles { uvec4 triangles[]; };
-layout(set = 0, binding = kBindingItems, std430) readonly buffer Items { ItemGpu items[]; };
-layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
-layout(set = 0, binding = kBindingFaceColor, std430) readonly buffer FaceColors { vec4 faceColor[]; };
+layout(constant_id = 0) const uint kModel = kShadingPhong;              // kShading*
+layout(constant_id = 1) const uint kInterpolation = kInterpolationScreen; // kInterpolation*
+layout(constant_id = 2) const bool kStorageLights = false; // more than kMaxUniformLights lights
 
-// Location 0: xyz the Gouraud intensity or the Phong normal, w = 1
-// (perspective) or xyz times w and w = clip w (screen).
-// Location 1: xyz the Phong position, times w in screen mode.
-// Location 2: triangle and draw item.
+layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
+layout(set = 0, binding = kBindingUniformLights, std140) uniform UniformLights {
+    LightGpu uniformLights[kMaxUniformLights];
+};
+layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
+// Member by member: the std140 and std430 structs are different SPIR-V types.
+LightGpu lightAt(uint i) {
+    LightGpu l;
+    if (kStorageLights) {
+        l.position = lights[i].position;
+        l.intensity = lights[i].intensity;
+        l.attenuation = lights[i].attenuation;
+    } else {
+        l.position = uniformLights[i].position;
+        l.intensity = uniformLights[i].intensity;
+        l.attenuation = uniformLights[i].attenuation;
+    }
+    return l;
+}
+#define VKSHADE_LIGHT(i) lightAt(i)
+
+// The draw item's material and model (ItemGpu), one push per draw.
+layout(push_constant) uniform DrawPush { ItemGpu item; };
+
+// Vertex inputs. Indexed draws (constant, Gouraud, Phong): location 0 the
+// world position, location 1 the world normal. Flat draws are not indexed:
+// the facet pass writes three corners per triangle (draw.vert's stream),
+// location 0 the position and location 1 the facet's colour.
+//
+// Varyings. Location 0: xyz the Gouraud intensity or the Phong normal, w = 1
+// (perspective) or xyz times w and w = clip w (screen). Location 1: xyz the
+// Phong position, times w in screen mode. Location 2 (flat): the facet's colour,
+// taken from the provoking (first) vertex, which the stream gives all three corners.
+
+bool screenMode() { return kInterpolation == kInterpolationScreen; }
 
 #endif

@@ -1,6 +1,7 @@
 // The Phong lighting model of the spec, written once for every evaluation:
 // per vertex (Gouraud), per facet (flat) and per pixel (Phong), in both
-// backends. The includer declares `frame` (FrameGpu) and `lights[]` (LightGpu).
+// backends. The includer declares `frame` (FrameGpu) and `lights[]` (LightGpu),
+// or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere.
 //
 //   I = ka*Ia + sum_i f_i * I_i * (kd * max(N.L_i, 0) + ks * max(R_i.V, 0)^n * [N.L_i > 0])
 //
@@ -9,6 +10,10 @@
 // for a point light at distance d, 1 for a directional light. 0^0 = 1.
 #ifndef VKSHADE_LIGHTING_H
 #define VKSHADE_LIGHTING_H
+
+#ifndef VKSHADE_LIGHT
+#define VKSHADE_LIGHT(i) lights[i]
+#endif
 
 // The direction of a vector with infinite components: the infinite ones.
 vec3 safeNormalizeInf(vec3 v) {
@@ -40,7 +45,7 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
     vec3 V = safeNormalize(frame.eye.xyz - P);
     float n = m.ks.w;
     for (uint i = 0; i < frame.counts.z; ++i) {
-        LightGpu light = lights[i];
+        LightGpu light = VKSHADE_LIGHT(i);
         vec3 L = light.position.xyz;
         float f = 1.0;
         if (light.position.w != 0.0) {
