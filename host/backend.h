@@ -109,6 +109,7 @@ struct BackendImpl {
 struct SplitOptions {
     std::uint64_t maxBatchTriangles = 0;
     std::uint64_t maxWorkItems = 0;
+    bool specializeModels = true; // RendererOptions::specializeModels
 };
 
 std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx, const SplitOptions& split);

@@ -190,6 +190,25 @@ Scene generatedScene(float r, BenchSize size) {
     return s;
 }
 
+// One triangle facing the camera, far larger than the view at any aspect
+// ratio: it covers every pixel (the case that costs a compute rasterizer most).
+// The camera looks down -z from z = 3 (half-height 1.24 at the plane z = 0).
+Scene fullscreenScene(BenchSize size) {
+    Scene s = generatedScene(1.0f, size);
+    s.camera.eye = glm::vec3(0.0f, 0.0f, 3.0f);
+    s.camera.zNear = 0.5f;
+    s.camera.zFar = 10.0f;
+    return s;
+}
+
+MeshPart fullscreenTriangle() {
+    MeshPart part;
+    const float big = 1.0e3f;
+    part.positions = {{-big, -big, 0.0f}, {big, -big, 0.0f}, {0.0f, big, 0.0f}};
+    part.triangles = {{0, 1, 2}};
+    return part;
+}
+
 // One triangle count (or the user's scene): the geometry every backend uploads.
 struct Group {
     std::string mesh;
@@ -203,7 +222,15 @@ Group generatedGroup(const std::string& mesh, std::size_t triangles) {
     Group g;
     g.mesh = mesh;
     g.requested = triangles;
-    MeshPart part = mesh == "torus" ? makeTorusWithTriangles(triangles) : makeSphereWithTriangles(triangles);
+    MeshPart part = mesh == "torus"        ? makeTorusWithTriangles(triangles)
+                    : mesh == "fullscreen" ? fullscreenTriangle()
+                                           : makeSphereWithTriangles(triangles);
+    if (mesh == "fullscreen") {
+        g.requested = 1;
+        g.scene = fullscreenScene({1, 1});
+        g.geometry = buildGeometry(g.scene, std::vector<Mesh>{meshOf(std::move(part))});
+        return g;
+    }
     g.radius = 0.0f;
     for (const glm::vec3& p : part.positions)
         g.radius = std::max(g.radius, glm::length(p));
@@ -213,7 +240,7 @@ Group generatedGroup(const std::string& mesh, std::size_t triangles) {
 }
 
 FrameParams frameFor(const Group& g, BenchSize size, Shading model, bool generated) {
-    Scene s = generated ? generatedScene(g.radius, size) : g.scene;
+    Scene s = !generated ? g.scene : g.mesh == "fullscreen" ? fullscreenScene(size) : generatedScene(g.radius, size);
     s.width = size.width;
     s.height = size.height;
     return frameFromScene(s, g.geometry, model);
@@ -509,12 +536,16 @@ BenchPlan planBench(const BenchArgs& a) {
         throw InputError(
             "--scene benchmarks a scene's own geometry: it cannot be combined with --triangles or --mesh");
     if (!a.mesh.empty()) {
-        if (a.mesh != "sphere" && a.mesh != "torus")
-            throw InputError("--mesh: expected sphere or torus, got '" + a.mesh + "'");
+        if (a.mesh != "sphere" && a.mesh != "torus" && a.mesh != "fullscreen")
+            throw InputError("--mesh: expected sphere, torus or fullscreen, got '" + a.mesh + "'");
+        if (a.mesh == "fullscreen" && !a.triangles.empty())
+            throw InputError("--mesh fullscreen is one triangle: it cannot be combined with --triangles");
         plan.mesh = a.mesh;
     }
     plan.scene = a.scene;
-    if (plan.scene.empty())
+    if (plan.mesh == "fullscreen")
+        plan.triangles = {1};
+    else if (plan.scene.empty())
         plan.triangles = parseList<std::size_t>("--triangles", a.triangles,
                                                 a.quick ? "1K,16K" : "1K,16K,256K,1M,4M", parseTriangleCount);
     plan.sizes = parseList<BenchSize>("--size", a.sizes, a.quick ? "512x512" : "512x512,1920x1080,3840x2160",

@@ -8,7 +8,7 @@
 // order (triangle count, size, model, backend). Times in ms, sizes in bytes:
 //   vkshade_commit, device, driver, cpu_threads,
 //   environment {VKSHADE_VALIDATION, VKSHADE_FORCE_STAGING, LP_NUM_THREADS} (string or null),
-//   mesh ("sphere", "torus" or the scene's file name), scene (path or null),
+//   mesh ("sphere", "torus", "fullscreen" or the scene's file name), scene (path or null),
 //   triangles_requested (null for a scene), triangles, vertices, width, height, pixels,
 //   shading, backend, warmup_frames, timed_frames,
 //   frame_ms {median, min, max} (GPU timestamps; null without them), wall_ms {median, min, max},
@@ -40,7 +40,7 @@ struct BenchArgs {
     std::string sizes;     // "512x512,1920x1080,3840x2160"
     std::string shading;   // "constant,flat,gouraud,phong"
     std::string backends;  // "compute,raster"
-    std::string mesh;      // "sphere" or "torus"
+    std::string mesh;      // "sphere", "torus" or "fullscreen"
     std::string scene;     // a scene file instead of generated meshes
     std::string frames;    // timed frames per point, "10"
     std::string warmup;    // untimed frames per point before them, "3"
@@ -86,7 +86,7 @@ struct BenchPass {
 
 // One (mesh, triangle count, size, model, backend) point of the sweep.
 struct BenchPoint {
-    std::string mesh;                   // "sphere", "torus" or the scene file's name
+    std::string mesh;                   // "sphere", "torus", "fullscreen" or the scene file's name
     std::size_t trianglesRequested = 0; // 0 for a scene
     std::size_t triangles = 0;          // actually rendered
     std::size_t vertices = 0;

@@ -81,11 +81,8 @@ public:
         try {
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
-            vk::createComputeProgram(vertex_, ctx, layout_, kSpv_vertex_comp, kGroupSize1D, 1);
-            vk::createComputeProgram(setup_, ctx, layout_, kSpv_setup_comp, kGroupSize1D, 1);
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
             vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1);
-            vk::createComputeProgram(shade_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D);
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -119,6 +116,7 @@ public:
         growRangeCounts();
         setLights(f);
 
+        const ModelPasses& passes = passesFor(frameModel(f));
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
@@ -134,7 +132,7 @@ public:
             stats.uploadedBytes += sizeof frame;
             if (descriptorsDirty_) writeDescriptors();
             vk::timerReserve(timer_, ctx_, std::uint32_t(3 + 4 * ranges_.size() + 2 * geometry_.batches.size()));
-            vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd); });
+            vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd, passes); });
             std::vector<std::uint32_t> counts(ranges_.size());
             vk::readBuffer(ctx_, pool_, rangeCounts_, counts.data(), counts.size() * sizeof(std::uint32_t));
             stats.workItems = 0;
@@ -153,6 +151,30 @@ public:
     }
 
 private:
+    // The passes that carry the shading models' code, for one frame model (bindings.h).
+    struct ModelPasses {
+        vk::Program vertex, setup, shade;
+    };
+
+    // The model every draw item of the frame has, or kFrameModelAny.
+    std::uint32_t frameModel(const FrameParams& f) const {
+        if (!split_.specializeModels || f.shading.empty()) return kFrameModelAny;
+        for (Shading s : f.shading)
+            if (s != f.shading.front()) return kFrameModelAny;
+        return std::uint32_t(f.shading.front());
+    }
+
+    // Created on first use (each specialization is a pipeline compile), kept.
+    const ModelPasses& passesFor(std::uint32_t model) {
+        ModelPasses& p = passes_[model];
+        const std::uint32_t spec[] = {model};
+        if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
+        if (!p.setup.pipeline) vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
+        if (!p.shade.pipeline)
+            vk::createComputeProgram(p.shade, ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, spec);
+        return p;
+    }
+
     std::uint32_t vertexCount() const {
         std::uint32_t n = 0;
         for (const GpuBatch& b : geometry_.batches) n += b.vertexCount;
@@ -206,7 +228,7 @@ private:
         return true;
     }
 
-    void record(VkCommandBuffer cmd) {
+    void record(VkCommandBuffer cmd, const ModelPasses& passes) {
         vk::timerBegin(timer_, cmd);
         // Empty visibility is all ones: depth bits 0xffffffff exceed every depth in [0, 1).
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
@@ -232,13 +254,13 @@ private:
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
-            run1D(vertex_, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
+            run1D(passes.vertex, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
             passBarrier(cmd);
             vk::timerMark(timer_, cmd, "vertex");
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r) {
                 const SetupRange& range = ranges_[r];
-                run1D(setup_, {range.count, range.first, 0, batch.firstTriangle, 0},
+                run1D(passes.setup, {range.count, range.first, 0, batch.firstTriangle, 0},
                       (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "setup");
@@ -282,8 +304,8 @@ private:
             bindBatch(b);
             PassPush push = {batch.triangleCount, 0, 0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u};
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_.pipeline);
-            vk::dispatch2D(cmd, shade_, width_, height_);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.shade.pipeline);
+            vk::dispatch2D(cmd, passes.shade, width_, height_);
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
@@ -375,7 +397,9 @@ private:
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
-        for (vk::Program* p : {&vertex_, &setup_, &args_, &raster_, &shade_}) vk::destroyProgram(*p, ctx_);
+        for (ModelPasses& m : passes_)
+            for (vk::Program* p : {&m.vertex, &m.setup, &m.shade}) vk::destroyProgram(*p, ctx_);
+        for (vk::Program* p : {&args_, &raster_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
         pool_ = VK_NULL_HANDLE;
@@ -385,7 +409,8 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program vertex_, setup_, args_, raster_, shade_;
+    vk::Program args_, raster_;
+    ModelPasses passes_[kFrameModelAny + 1]; // by frame model
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order

@@ -139,6 +139,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
             SplitOptions split;
             split.maxBatchTriangles = options.maxBatchTriangles;
             split.maxWorkItems = options.maxWorkItems;
+            split.specializeModels = options.specializeModels;
             impl_->backend = options.backend == Backend::Compute ? createComputeBackend(impl_->ctx, split)
                                                                  : createRasterBackend(impl_->ctx, split);
         } catch (const vk::VulkanError&) {

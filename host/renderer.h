@@ -75,6 +75,10 @@ struct RendererOptions {
     // image never depends on them.
     std::size_t maxBatchTriangles = 0; // triangles per geometry batch
     std::size_t maxWorkItems = 0;      // compute: work-list entries (at least the image's 16x16 tiles)
+    // Compute backend: when every draw item of a frame has the same shading
+    // model, run passes specialized for it (the fast path); false keeps the
+    // passes that handle every model, the reference the tests compare with.
+    bool specializeModels = true;
 };
 
 // Everything a frame needs besides the geometry.

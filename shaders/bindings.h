@@ -32,6 +32,17 @@ layout(push_constant) uniform Push {
     uint flags;  // shade: kShadeBackground
 } push;
 
+// Specialization constant 2: kFrameModelAny, or the shading model of every
+// draw item this frame, which folds the other models' code out of the pass
+// (lavapipe pays for all the code a shader contains, run or not). The
+// kFrameModelAny pipelines are the reference: tests compare the two.
+layout(constant_id = 2) const uint kFrameModel = kFrameModelAny;
+
+// The shading model of a draw item as this pipeline sees it.
+uint itemModel(ItemGpu m) {
+    return kFrameModel == kFrameModelAny ? m.info.x : kFrameModel;
+}
+
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).
 // The row stride comes from the host: lavapipe (Mesa 22.3) miscomputes
 // arithmetic on gl_WorkGroupSize when it is a specialization constant.

@@ -47,6 +47,9 @@ VKSHADE_CONST(uint, kShadingConstant, 0u);
 VKSHADE_CONST(uint, kShadingFlat, 1u);
 VKSHADE_CONST(uint, kShadingGouraud, 2u);
 VKSHADE_CONST(uint, kShadingPhong, 3u);
+// The compute passes' specialization constant 2 (bindings.h): the one model of
+// every draw item this frame, or any model (each item's own, read per item).
+VKSHADE_CONST(uint, kFrameModelAny, 4u);
 VKSHADE_CONST(uint, kInterpolationScreen, 0u);
 VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
 VKSHADE_CONST(uint, kCullNone, 0u);

@@ -16,11 +16,13 @@ void setupOne(uint t) {
     Setup s;
     if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
 
-    ItemGpu m = items[tri.w];
-    if (m.info.x == kShadingFlat) {
-        vec3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
-        vec3 N = facetNormal(p0, p1, p2);
-        faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
+    if (kFrameModel == kFrameModelAny || kFrameModel == kShadingFlat) {
+        ItemGpu m = items[tri.w];
+        if (itemModel(m) == kShadingFlat) {
+            vec3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
+            vec3 N = facetNormal(p0, p1, p2);
+            faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
+        }
     }
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;

@@ -123,7 +123,7 @@ void main() {
     if (key != ~uint64_t(0)) {
         uvec4 tri = triangles[t];
         ItemGpu m = items[tri.w];
-        uint shading = m.info.x;
+        uint shading = itemModel(m);
         if (shading == kShadingConstant) {
             color = m.kd.xyz;
         } else if (shading == kShadingFlat) {

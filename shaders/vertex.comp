@@ -11,9 +11,11 @@ void main() {
     uint i = linearIndex();
     if (i >= push.count) return;
     vec4 p = positions[i];
-    ItemGpu m = items[floatBitsToUint(p.w)];
     vec3 color = vec3(0.0);
-    if (m.info.x == kShadingGouraud) color = lightingModel(p.xyz, normals[i].xyz, m);
+    if (kFrameModel == kFrameModelAny || kFrameModel == kShadingGouraud) {
+        ItemGpu m = items[floatBitsToUint(p.w)];
+        if (itemModel(m) == kShadingGouraud) color = lightingModel(p.xyz, normals[i].xyz, m);
+    }
     vertexOut[i].clip = frame.viewProj * vec4(p.xyz, 1.0);
     vertexOut[i].color = vec4(color, 1.0);
 }

@@ -48,6 +48,7 @@ vkshade_gpu_test(test_robust test_robust.cpp)
 vkshade_gpu_test(test_embedding test_embedding.cpp)
 vkshade_gpu_test(test_backends test_backends.cpp)
 vkshade_gpu_test(test_split test_split.cpp)
+vkshade_gpu_test(test_fast_paths test_fast_paths.cpp)
 vkshade_gpu_test(test_faults test_faults.cpp)
 # `vkshade bench --quick --json` run by the test itself (VKSHADE_CLI), its records checked.
 vkshade_gpu_test(test_bench test_bench.cpp)

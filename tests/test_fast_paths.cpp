@@ -1,0 +1,109 @@
+// Fast paths against the readable ones they stand beside. The compute
+// backend's passes specialized for one shading model (the frame's only one)
+// must give the same bits as the passes that read each item's model; the
+// raster backend's storage-buffer light pipelines (more lights than its
+// uniform array holds) must agree with the compute backend like its usual ones.
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "gpu.h"
+
+namespace vkshade::test {
+namespace {
+
+// A sphere in front of a coarse torus (big triangles) and a second sphere,
+// optionally with the camera inside the near sphere (near-plane clipping).
+struct World {
+    Scene scene;
+    Geometry geometry;
+};
+
+World world(Shading model, bool nearCut) {
+    World w;
+    w.scene = basicScene(128, 96, nearCut ? glm::vec3(0.15f, 0.1f, 1.03f) : glm::vec3(0.3f, 0.6f, 3.2f));
+    addObject(w.scene, model, {0.7f, 0.3f, 0.3f});
+    addObject(w.scene, model, {0.3f, 0.7f, 0.3f});
+    addObject(w.scene, model, {0.3f, 0.3f, 0.8f});
+    w.scene.objects[1].transform.translate = {0.2f, -0.1f, 1.2f};
+    w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
+    w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
+    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeSphereWithTriangles(2000))});
+    return w;
+}
+
+std::size_t differingPixels(const Image& a, const Image& b) {
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        differ += std::memcmp(&a.pixels[i], &b.pixels[i], sizeof(glm::vec4)) != 0;
+    return differ;
+}
+
+TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
+    RendererOptions o;
+    o.validation = true;
+    o.specializeModels = false;
+    Renderer reference(o);
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
+            for (bool nearCut : {false, true}) {
+                SCOPED_TRACE(std::string(toString(model)) + (nearCut ? " near cut" : " outside") +
+                             (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+                World w = world(model, nearCut);
+                w.scene.interpolation = interpolation;
+                const FrameParams frame = frameFromScene(w.scene, w.geometry);
+                reference.upload(w.geometry);
+                fast.upload(w.geometry);
+                Image expected = reference.render(frame), image = fast.render(frame);
+                ASSERT_EQ(image.pixels.size(), expected.pixels.size());
+                EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+                EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
+                    << "not a valuable test: the image is mostly background";
+            }
+    // A frame of mixed models runs the reference passes in both renderers.
+    World w = world(Shading::Phong, false);
+    w.scene.objects[1].shading = Shading::Gouraud;
+    w.scene.objects[2].shading = Shading::Flat;
+    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeSphereWithTriangles(2000))});
+    reference.upload(w.geometry);
+    fast.upload(w.geometry);
+    const FrameParams frame = frameFromScene(w.scene, w.geometry);
+    EXPECT_EQ(differingPixels(fast.render(frame), reference.render(frame)), 0u);
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
+// 300 dim point lights, beyond the raster backend's uniform array of 256: its
+// pipelines read the lights from the storage buffer and must still agree with
+// the compute backend in every model; light 300 alone lights a corner red, so
+// dropping the lights past the array would show.
+TEST(FastPaths, RasterBeyondTheUniformLightsAgreesWithCompute) {
+    for (Shading model : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        SCOPED_TRACE(toString(model));
+        World w = world(model, false);
+        w.scene.lights.clear();
+        for (int i = 0; i < 300; ++i) {
+            Light l;
+            l.type = Light::Type::Point;
+            l.position = glm::vec3(std::cos(i * 0.1f), std::sin(i * 0.1f), 3.0f + 0.01f * i) * 3.0f;
+            l.intensity = glm::vec3(i == 299 ? 2.0f : 0.004f, 0.004f, 0.004f);
+            w.scene.lights.push_back(l);
+        }
+        Image compute = renderGpu(w.scene, w.geometry, Backend::Compute);
+        Image raster = renderGpu(w.scene, w.geometry, Backend::Raster);
+        Comparison cmp = compareImages(raster, compute);
+        EXPECT_TRUE(cmp.agrees) << cmp.report;
+        // Without the last light the image is dim grey; with it, red dominates somewhere.
+        bool red = false;
+        for (const glm::vec4& p : raster.pixels) red = red || (p.r > 0.5f && p.r > 2.0f * p.g);
+        EXPECT_TRUE(red) << "light 300 (past the uniform array) is missing";
+    }
+}
+
+} // namespace
+} // namespace vkshade::test
