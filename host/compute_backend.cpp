@@ -1,5 +1,6 @@
-// The compute pipeline: vertex -> setup -> args -> raster -> shade, with a
-// 64-bit visibility buffer in between (see shaders/ for each pass).
+// The compute pipeline: vertex -> setup -> args -> clip -> args -> raster ->
+// shade, with a 64-bit visibility buffer in between (see shaders/ for each
+// pass; clip is the setup pass with clipping, over the triangles that need it).
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -99,6 +100,7 @@ public:
 
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
+        vk::destroyBuffer(clipList_, ctx_); // sized for the new ranges at the next frame
         uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Compute, split_.maxBatchTriangles);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         ranges_.clear();
@@ -112,6 +114,7 @@ public:
         checkStorageSize(f.width, f.height);
         resizeFrame(f.width, f.height);
         ensureWork();
+        ensureClipList();
         limitRanges();
         growRangeCounts();
         setLights(f);
@@ -145,7 +148,7 @@ public:
         stats.setupRanges = ranges_.size();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
-                                  counters_.size + rangeCounts_.size + frame_.size + lights_.size;
+                                  counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return color_;
     }
@@ -153,7 +156,7 @@ public:
 private:
     // The passes that carry the shading models' code, for one frame model (bindings.h).
     struct ModelPasses {
-        vk::Program vertex, setup, shade;
+        vk::Program vertex, setup, clip, shade;
     };
 
     // The model every draw item of the frame has, or kFrameModelAny.
@@ -167,9 +170,12 @@ private:
     // Created on first use (each specialization is a pipeline compile), kept.
     const ModelPasses& passesFor(std::uint32_t model) {
         ModelPasses& p = passes_[model];
-        const std::uint32_t spec[] = {model};
+        const std::uint32_t spec[] = {model, 1};       // constants 2 and 3 of bindings.h
+        const std::uint32_t noClipping[] = {model, 0}; // the setup pass proper
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
-        if (!p.setup.pipeline) vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
+        if (!p.setup.pipeline)
+            vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
+        if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (!p.shade.pipeline)
             vk::createComputeProgram(p.shade, ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, spec);
         return p;
@@ -265,15 +271,24 @@ private:
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "setup");
 
-                // args: push.count is the x limit; the raster pass's row stride follows from it.
+                // args: push.count is the x limit; the clip and raster passes' row stride follows from it.
                 const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
                 PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, batch.firstTriangle, 0};
-                vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
-                vkCmdDispatch(cmd, 1, 1, 1);
-                computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
-                               VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                auto args = [&] {
+                    vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
+                    vkCmdDispatch(cmd, 1, 1, 1);
+                    computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                                   VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
+                                   VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                };
+                // The triangles setup left for clipping (usually none: an empty dispatch).
+                args();
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.clip.pipeline);
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clipArgs));
+                passBarrier(cmd);
+                vk::timerMark(timer_, cmd, "clip");
+                args();
                 vk::timerMark(timer_, cmd, "args");
 
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster_.pipeline);
@@ -291,7 +306,8 @@ private:
                 VkMemoryBarrier readDone = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
                 vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
                                      &readDone, 0, nullptr, 0, nullptr);
-                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), sizeof(std::uint32_t), 0u);
+                static_assert(offsetof(Counters, clipCount) == offsetof(Counters, workCount) + 8);
+                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), 3 * sizeof(std::uint32_t), 0u);
                 computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
                                VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
@@ -364,6 +380,18 @@ private:
         workCapacity_ = capacity;
     }
 
+    // Room for every triangle of the longest range (ranges only ever shrink).
+    void ensureClipList() {
+        std::size_t most = 1;
+        for (const SetupRange& r : ranges_) most = std::max<std::size_t>(most, r.count);
+        if (clipList_.size >= most * sizeof(std::uint32_t)) return;
+        vkDeviceWaitIdle(ctx_.device);
+        vk::destroyBuffer(clipList_, ctx_);
+        descriptorsDirty_ = true;
+        vk::createBuffer(clipList_, ctx_, most * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                         vk::MemoryUse::Device);
+    }
+
     // One item count per setup range, read back after the frame.
     void growRangeCounts() {
         const std::size_t bytes = std::max<std::size_t>(ranges_.size(), 1) * sizeof(std::uint32_t);
@@ -386,6 +414,7 @@ private:
             b[kBindingWork] = &work_;
             b[kBindingCounters] = &counters_;
             b[kBindingColor] = &color_;
+            b[kBindingClipList] = &clipList_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -393,12 +422,12 @@ private:
 
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
-        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &visibility_, &work_, &color_})
+        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &visibility_, &work_, &color_, &clipList_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
         for (ModelPasses& m : passes_)
-            for (vk::Program* p : {&m.vertex, &m.setup, &m.shade}) vk::destroyProgram(*p, ctx_);
+            for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
         for (vk::Program* p : {&args_, &raster_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
@@ -415,6 +444,7 @@ private:
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
     vk::Buffer frame_, counters_, rangeCounts_, lights_, visibility_, work_, color_;
+    vk::Buffer clipList_; // uint per triangle of the longest setup range
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;

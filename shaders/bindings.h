@@ -23,6 +23,7 @@ layout(set = 0, binding = kBindingVisibility, std430) buffer VisibilityWords { u
 layout(set = 0, binding = kBindingWork, std430) buffer Work { uvec2 work[]; };
 layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counters counters; };
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
+layout(set = 0, binding = kBindingClipList, std430) buffer ClipList { uint clipList[]; };
 
 layout(push_constant) uniform Push {
     uint count;  // invocations this dispatch covers (vk::dispatch1D); shade: the batch's triangles
@@ -37,6 +38,12 @@ layout(push_constant) uniform Push {
 // (lavapipe pays for all the code a shader contains, run or not). The
 // kFrameModelAny pipelines are the reference: tests compare the two.
 layout(constant_id = 2) const uint kFrameModel = kFrameModelAny;
+
+// Specialization constant 3: false in the setup pass proper, which leaves
+// every triangle that needs clipping (against near, far or the guard band)
+// to the clip pass, so that it carries none of the clipping code; true in
+// the clip pass and in every pass that re-derives a triangle's setup.
+layout(constant_id = 3) const bool kClipping = true;
 
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {

@@ -68,7 +68,8 @@ VKSHADE_CONST(uint, kBindingVisibility, 8u); // uint64 per pixel: depth bits << 
 VKSHADE_CONST(uint, kBindingWork, 9u);       // uvec2 per work item: triangle, tile
 VKSHADE_CONST(uint, kBindingCounters, 10u);  // Counters
 VKSHADE_CONST(uint, kBindingColor, 11u);     // vec4 per pixel: linear RGB
-VKSHADE_CONST(uint, kBindingCount, 12u);
+VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup range: those that need clipping
+VKSHADE_CONST(uint, kBindingCount, 13u);
 
 // The raster backend's set: bindings 0-7 as above (its binding 7 holds the
 // flat stream, see draw.h), then the lights again as a uniform array, which

@@ -62,8 +62,14 @@ void clipAgainst(inout Polygon p, int k) {
     p = o;
 }
 
-// Clips the triangle; false when nothing of it can reach the image.
+// Set by clipTriangle in a pipeline without clipping (kClipping false): the
+// triangle needs clipping and was left for the clip pass.
+bool gNeedsClipping = false;
+
+// Clips the triangle; false when nothing of it can reach the image (or, with
+// kClipping false, when it needs clipping: gNeedsClipping).
 bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
+    gNeedsClipping = false;
     p.n = 3;
     p.clip[0] = c0; p.clip[1] = c1; p.clip[2] = c2;
     p.bary[0] = vec3(1, 0, 0); p.bary[1] = vec3(0, 1, 0); p.bary[2] = vec3(0, 0, 1);
@@ -77,6 +83,10 @@ bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
         if (d0 < 0.0 && d1 < 0.0 && d2 < 0.0) return false; // wholly outside one plane
         if (k < 6 && (d0 < 0.0 || d1 < 0.0 || d2 < 0.0)) outside |= 1u << k;
         if (!(d0 == d0 && d1 == d1 && d2 == d2)) return false; // NaN
+    }
+    if (!kClipping) {
+        gNeedsClipping = outside != 0u;
+        return !gNeedsClipping;
     }
     // Only the planes the triangle crosses, as a loop: lavapipe runs both sides
     // of a branch under a lane mask, but leaves a loop once no lane iterates.

@@ -1,6 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Setup pass, kSetupBatch triangles per invocation: clip, cull, snap and bound it;
+// Setup pass, kSetupBatch triangles per invocation: cull, snap and bound it
+// (a triangle that needs clipping goes to the clip list, and the same code
+// with clipping runs over that list as the clip pass);
 // evaluate flat shading once at the facet's centroid; rasterize a small
 // triangle right here, or cut a large one's bounds into 16x16 tiles and append
 // one work item per tile for the raster pass.
@@ -14,7 +16,10 @@ layout(local_size_x_id = 0) in;
 void setupOne(uint t) {
     uvec4 tri = triangles[t];
     Setup s;
-    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
+    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) {
+        if (gNeedsClipping) clipList[atomicAdd(counters.clipCount, 1u)] = t; // at most once per triangle
+        return;
+    }
 
     if (kFrameModel == kFrameModelAny || kFrameModel == kShadingFlat) {
         ItemGpu m = items[tri.w];
@@ -41,9 +46,16 @@ void setupOne(uint t) {
     }
 }
 
-// Several triangles per invocation: lavapipe pays a fixed cost per invocation
-// (it initialises the polygon arrays), so it is spread over kSetupBatch triangles.
+// The setup pass: several triangles per invocation, since lavapipe pays a
+// fixed cost per invocation (it initialises the polygon arrays), spread over
+// kSetupBatch triangles. The clip pass (kClipping): one triangle of the clip
+// list per invocation, an indirect dispatch sized by the args pass.
 void main() {
+    if (kClipping) {
+        uint i = linearIndex();
+        if (i < counters.clipCount) setupOne(clipList[i]);
+        return;
+    }
     uint first = linearIndex() * kSetupBatch;
     for (uint k = 0u; k < kSetupBatch && first + k < push.count; ++k) setupOne(push.first + first + k);
 }

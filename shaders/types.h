@@ -45,9 +45,10 @@ struct VertexOut {
 struct Counters {
     uint workCount;    // work items appended by setup (may exceed the capacity)
     uint rasterGroups; // workgroups the raster pass needs
+    uint clipCount;    // triangles the setup pass left to the clip pass (clipList)
     uint pad0;
-    uint pad1;
     uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
+    uvec4 clipArgs;    // VkDispatchIndirectCommand for the clip pass
 };
 
 #ifdef __cplusplus
@@ -55,7 +56,7 @@ static_assert(sizeof(FrameGpu) == 176);
 static_assert(sizeof(LightGpu) == 48);
 static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
-static_assert(sizeof(Counters) == 32);
+static_assert(sizeof(Counters) == 48);
 } // namespace vkshade::gpu
 #endif
 
