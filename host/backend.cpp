@@ -170,6 +170,18 @@ bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights
     return recreated;
 }
 
+void createUniformLights(vk::Buffer& lights, const vk::Context& ctx) {
+    vk::createBuffer(lights, ctx, gpu::kMaxUniformLights * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                     vk::MemoryUse::Device);
+}
+
+std::size_t uploadUniformLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f) {
+    std::vector<gpu::LightGpu> data = makeLightsGpu(f);
+    data.resize(std::min<std::size_t>(data.size(), gpu::kMaxUniformLights));
+    vk::uploadBuffer(ctx, pool, lights, data.data(), data.size() * sizeof(gpu::LightGpu));
+    return data.size() * sizeof(gpu::LightGpu);
+}
+
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel) {
     const std::uint32_t limit = ctx.properties.limits.maxImageDimension2D;
     if (width <= 0 || height <= 0 || std::uint32_t(width) > limit || std::uint32_t(height) > limit)

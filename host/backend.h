@@ -92,6 +92,15 @@ std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f);
 bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f,
                   std::size_t& bytes);
 
+// The uniform array of lights.h (kMaxUniformLights lights), and its upload:
+// the frame's first kMaxUniformLights lights; returns the bytes sent.
+void createUniformLights(vk::Buffer& lights, const vk::Context& ctx);
+std::size_t uploadUniformLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f);
+
+// True when the frame has more lights than the uniform array holds (the
+// pipelines then read them from the storage buffer: lights.h).
+inline bool needsStorageLights(const FrameParams& f) { return f.lights.size() > gpu::kMaxUniformLights; }
+
 // Throws InputError when a width x height image is beyond the device's limits.
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel);
 

@@ -29,6 +29,7 @@ constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
     std::array<VkDescriptorType, kBindingCount> t{};
     t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     t[kBindingFrame] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    t[kBindingUniformLights] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     return t;
 }();
 
@@ -87,6 +88,7 @@ public:
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
+            createUniformLights(uniformLights_, ctx);
             vk::createBuffer(counters_, ctx, sizeof(Counters),
                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -148,7 +150,8 @@ public:
         stats.setupRanges = ranges_.size();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
-                                  counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size;
+                                  counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
+                                  uniformLights_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return color_;
     }
@@ -168,10 +171,13 @@ private:
     }
 
     // Created on first use (each specialization is a pipeline compile), kept.
+    // The lights come from the storage buffer (constant 4): on lavapipe 22.3
+    // the uniform array measured no faster here (a loop index is not a
+    // uniform offset to it, so each lane loads on its own either way).
     const ModelPasses& passesFor(std::uint32_t model) {
         ModelPasses& p = passes_[model];
-        const std::uint32_t spec[] = {model, 1};       // constants 2 and 3 of bindings.h
-        const std::uint32_t noClipping[] = {model, 0}; // the setup pass proper
+        const std::uint32_t spec[] = {model, 1, 1};       // constants 2-4 of bindings.h
+        const std::uint32_t noClipping[] = {model, 0, 1}; // the setup pass proper
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -415,6 +421,7 @@ private:
             b[kBindingCounters] = &counters_;
             b[kBindingColor] = &color_;
             b[kBindingClipList] = &clipList_;
+            b[kBindingUniformLights] = &uniformLights_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -422,7 +429,8 @@ private:
 
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
-        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &visibility_, &work_, &color_, &clipList_})
+        for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
+                              &color_, &clipList_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -444,7 +452,8 @@ private:
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
     vk::Buffer frame_, counters_, rangeCounts_, lights_, visibility_, work_, color_;
-    vk::Buffer clipList_; // uint per triangle of the longest setup range
+    vk::Buffer clipList_;      // uint per triangle of the longest setup range
+    vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;

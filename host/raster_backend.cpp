@@ -31,10 +31,10 @@ using namespace gpu;
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
-// Bindings 0 to kBindingUniformLights of config.h. kBindingVertexOut is
-// unused here (pointed at the triangles); kBindingFaceColor holds the batch's
-// flat stream once a frame needs it (the triangles until then).
-constexpr std::uint32_t kRasterBindings = kBindingUniformLights + 1;
+// The bindings of config.h. kBindingVertexOut and 8-12 are unused here
+// (pointed at the triangles); kBindingFaceColor holds the batch's flat stream
+// once a frame needs it (the triangles until then).
+constexpr std::uint32_t kRasterBindings = kBindingCount;
 constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
     std::array<VkDescriptorType, kRasterBindings> t{};
     t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
@@ -43,7 +43,6 @@ constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
     return t;
 }();
 constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(ItemGpu));
-constexpr std::size_t kUniformLightBytes = kMaxUniformLights * sizeof(LightGpu);
 constexpr VkShaderStageFlags kStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 
@@ -179,7 +178,7 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     return pass;
 }
 
-// What a draw pipeline is specialized for (draw.h's constants 0-2) and its cull mode.
+// What a draw pipeline is specialized for (draw.h's constants 0, 1 and 4) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
@@ -202,7 +201,7 @@ constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 2;
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
     const std::uint32_t constants[3] = {key.model, key.interpolation, key.storageLights};
-    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
+    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}};
     VkSpecializationInfo spec = {3, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -325,15 +324,17 @@ class RasterBackend final : public BackendImpl {
             poolInfo.queueFamilyIndex = ctx.queueFamily;
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, kPushBytes);
-            vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1);
+            // Constants 2-4 of bindings.h: every model, clipping (unused), the
+            // lights from the storage buffer (one evaluation a triangle).
+            const std::uint32_t facetSpec[] = {kFrameModelAny, 1, 1};
+            vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1, facetSpec);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
             renderPass_ = createRenderPass(ctx);
             vk::createTimer(timer_, ctx, 8);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
-            vk::createBuffer(uniformLights_, ctx, kUniformLightBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                             vk::MemoryUse::Device);
+            createUniformLights(uniformLights_, ctx);
         } catch (...) {
             destroy();
             throw;
@@ -400,7 +401,7 @@ class RasterBackend final : public BackendImpl {
         k.model = std::uint32_t(f.shading[run.item]);
         k.interpolation = f.interpolation == Interpolation::Perspective ? kInterpolationPerspective
                                                                          : kInterpolationScreen;
-        k.storageLights = f.lights.size() > kMaxUniformLights ? VK_TRUE : VK_FALSE;
+        k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
         k.cull = f.cull;
         return k;
     }
@@ -564,23 +565,20 @@ class RasterBackend final : public BackendImpl {
     // in the uniform array (the draws' usual source).
     void setLights(const FrameParams& f) {
         if (uploadLights(ctx_, pool_, lights_, f, lightBytes_)) descriptorsDirty_ = true;
-        std::vector<LightGpu> data = makeLightsGpu(f);
-        data.resize(std::min<std::size_t>(data.size(), kMaxUniformLights));
-        uniformLightBytes_ = data.size() * sizeof(LightGpu);
-        vk::uploadBuffer(ctx_, pool_, uniformLights_, data.data(), uniformLightBytes_);
+        uniformLightBytes_ = uploadUniformLights(ctx_, pool_, uniformLights_, f);
     }
 
     void writeDescriptors() {
         for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
             const GpuBatch& batch = geometry_.batches[s];
             std::array<const vk::Buffer*, kRasterBindings> b{};
+            b.fill(&batch.triangles); // the unused bindings
             b[kBindingFrame] = &frame_;
             b[kBindingPositions] = &batch.positions;
             b[kBindingNormals] = &batch.normals;
             b[kBindingTriangles] = &batch.triangles;
             b[kBindingItems] = &geometry_.items;
             b[kBindingLights] = &lights_;
-            b[kBindingVertexOut] = &batch.triangles; // unused
             b[kBindingFaceColor] = flat_[s].buffer ? &flat_[s] : &batch.triangles;
             b[kBindingUniformLights] = &uniformLights_;
             vk::writeDescriptors(ctx_, layout_, s, b);

@@ -14,7 +14,6 @@ layout(set = 0, binding = kBindingPositions, std430) readonly buffer Positions {
 layout(set = 0, binding = kBindingNormals, std430) readonly buffer Normals { vec4 normals[]; };
 layout(set = 0, binding = kBindingTriangles, std430) readonly buffer Triangles { uvec4 triangles[]; };
 layout(set = 0, binding = kBindingItems, std430) readonly buffer Items { ItemGpu items[]; };
-layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
 layout(set = 0, binding = kBindingVertexOut, std430) buffer VertexOuts { VertexOut vertexOut[]; };
 layout(set = 0, binding = kBindingFaceColor, std430) buffer FaceColors { vec4 faceColor[]; };
 layout(set = 0, binding = kBindingVisibility, std430) buffer Visibility { uint64_t visibility[]; };
@@ -24,6 +23,7 @@ layout(set = 0, binding = kBindingWork, std430) buffer Work { uvec2 work[]; };
 layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counters counters; };
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
 layout(set = 0, binding = kBindingClipList, std430) buffer ClipList { uint clipList[]; };
+#include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {
     uint count;  // invocations this dispatch covers (vk::dispatch1D); shade: the batch's triangles

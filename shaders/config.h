@@ -69,15 +69,16 @@ VKSHADE_CONST(uint, kBindingWork, 9u);       // uvec2 per work item: triangle, t
 VKSHADE_CONST(uint, kBindingCounters, 10u);  // Counters
 VKSHADE_CONST(uint, kBindingColor, 11u);     // vec4 per pixel: linear RGB
 VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup range: those that need clipping
-VKSHADE_CONST(uint, kBindingCount, 13u);
-
-// The raster backend's set: bindings 0-7 as above (its binding 7 holds the
-// flat stream, see draw.h), then the lights again as a uniform array, which
-// its fragment shaders read without storage-buffer access. 256 lights are
-// 12 KiB, within the 16 KiB maxUniformBufferRange every Vulkan device has;
-// a scene with more lights uses pipelines that read binding 5 instead.
-VKSHADE_CONST(uint, kBindingUniformLights, 8u);
+// The first kMaxUniformLights lights again, as a uniform array (lights.h):
+// lavapipe reads a uniform at a uniform offset once for all lanes, a storage
+// buffer lane by lane. 256 lights are 12 KiB, within the 16 KiB
+// maxUniformBufferRange every Vulkan device has; a scene with more lights
+// uses pipelines that read binding 5 instead.
+VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);
+VKSHADE_CONST(uint, kBindingCount, 14u);
+// The raster backend's set has the same numbering; it leaves 6 and 8-12
+// unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

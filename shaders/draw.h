@@ -3,7 +3,7 @@
 // push constants, the pipeline's specialization, and the varyings.
 //
 // One pipeline per shading model, interpolation mode and light source
-// (specialization constants 0-2), so that a draw carries only its model's
+// (specialization constants 0, 1 and 4), so that a draw carries only its model's
 // code: lavapipe pays for every instruction a shader contains, run or not.
 //
 // Interpolation: `perspective` is Vulkan's default perspective-correct
@@ -22,29 +22,9 @@
 
 layout(constant_id = 0) const uint kModel = kShadingPhong;              // kShading*
 layout(constant_id = 1) const uint kInterpolation = kInterpolationScreen; // kInterpolation*
-layout(constant_id = 2) const bool kStorageLights = false; // more than kMaxUniformLights lights
 
 layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
-layout(set = 0, binding = kBindingUniformLights, std140) uniform UniformLights {
-    LightGpu uniformLights[kMaxUniformLights];
-};
-layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
-// Member by member: the std140 and std430 structs are different SPIR-V types.
-LightGpu lightAt(uint i) {
-    LightGpu l;
-    if (kStorageLights) {
-        l.position = lights[i].position;
-        l.intensity = lights[i].intensity;
-        l.attenuation = lights[i].attenuation;
-    } else {
-        l.position = uniformLights[i].position;
-        l.intensity = uniformLights[i].intensity;
-        l.attenuation = uniformLights[i].attenuation;
-    }
-    return l;
-}
-#define VKSHADE_LIGHT(i) lightAt(i)
-
+#include "lights.h" // specialization constant 4
 // The draw item's material and model (ItemGpu), one push per draw.
 layout(push_constant) uniform DrawPush { ItemGpu item; };
 

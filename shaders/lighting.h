@@ -1,7 +1,7 @@
 // The Phong lighting model of the spec, written once for every evaluation:
 // per vertex (Gouraud), per facet (flat) and per pixel (Phong), in both
 // backends. The includer declares `frame` (FrameGpu) and `lights[]` (LightGpu),
-// or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere.
+// or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere (lights.h).
 //
 //   I = ka*Ia + sum_i f_i * I_i * (kd * max(N.L_i, 0) + ks * max(R_i.V, 0)^n * [N.L_i > 0])
 //

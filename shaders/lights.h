@@ -1,0 +1,35 @@
+// The lights of a frame, as every pass that evaluates the lighting model
+// reads them: from the uniform array (binding kBindingUniformLights) unless
+// the frame has more than it holds, in which case the pipeline is specialized
+// to read the storage buffer (binding kBindingLights) instead.
+#ifndef VKSHADE_LIGHTS_H
+#define VKSHADE_LIGHTS_H
+
+#include "config.h"
+#include "types.h"
+
+// Specialization constant 4: more than kMaxUniformLights lights this frame.
+layout(constant_id = 4) const bool kStorageLights = false;
+
+layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
+layout(set = 0, binding = kBindingUniformLights, std140) uniform UniformLights {
+    LightGpu uniformLights[kMaxUniformLights];
+};
+
+// Member by member: the std140 and std430 structs are different SPIR-V types.
+LightGpu lightAt(uint i) {
+    LightGpu l;
+    if (kStorageLights) {
+        l.position = lights[i].position;
+        l.intensity = lights[i].intensity;
+        l.attenuation = lights[i].attenuation;
+    } else {
+        l.position = uniformLights[i].position;
+        l.intensity = uniformLights[i].intensity;
+        l.attenuation = uniformLights[i].attenuation;
+    }
+    return l;
+}
+#define VKSHADE_LIGHT(i) lightAt(i)
+
+#endif
