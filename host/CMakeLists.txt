@@ -12,6 +12,7 @@ add_library(vkshade SHARED
   renderer.cpp
   compute_backend.cpp
   bench.cpp
+  pictures.cpp
   raster_backend.cpp
 )
 # The commit `vkshade bench` records, read at configure time (re-run when HEAD moves).

@@ -10,6 +10,7 @@
 #include "bench.h"
 #include "geometry.h"
 #include "image.h"
+#include "pictures.h"
 #include "renderer.h"
 #include "scene.h"
 
@@ -108,6 +109,32 @@ int main(int argc, char** argv) {
     bench->add_option("--plot", b.plot, "Draw frame time against triangles and against pixels to FILE.png (gnuplot)");
     bench->add_flag("--quick", b.quick, "Small sweep: 1K,16K triangles, 512x512, 2 warm-up + 5 timed frames");
 
+    CompareArgs c;
+    CLI::App* compare = app.add_subcommand("compare", "Render a scene in several shading models into one labelled "
+                                                      "grid, each panel exactly the pixels `render` gives");
+    compare->add_option("scene", c.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
+    compare->add_option("-o,--output", c.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
+    compare->add_option("--shading", c.shading, "Models, left to right (default constant,flat,gouraud,phong)");
+    compare->add_option("--columns", c.columns, "Panels per row (default: all in one row)");
+    compare->add_flag("--times", c.times, "Add each panel's GPU frame time (ms) to its label");
+    compare->add_option("--size", c.size, "Override each panel's size, WIDTHxHEIGHT");
+    compare->add_option("--backend", c.backend, "compute (default) or raster");
+    compare->add_option("--device", c.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
+
+    ProfileArgs p;
+    CLI::App* profile = app.add_subcommand(
+        "profile", "Plot the luminance along one image row and its first difference for each model (gnuplot), "
+                   "with the row's crossings of projected triangle edges marked (all triangles of the row, "
+                   "hidden ones included; with cull back, back faces left out)");
+    profile->add_option("scene", p.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
+    profile->add_option("--row", p.row, "Image row Y, 0 at the top")->required();
+    profile->add_option("-o,--output", p.output, "Output plot, .png")->required();
+    profile->add_option("--json", p.json, "Also write each model's row luminance and Mach-band measure to FILE");
+    profile->add_option("--shading", p.shading, "Models (default constant,flat,gouraud,phong)");
+    profile->add_option("--size", p.size, "Override the image size, WIDTHxHEIGHT");
+    profile->add_option("--backend", p.backend, "compute (default) or raster");
+    profile->add_option("--device", p.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -118,6 +145,8 @@ int main(int argc, char** argv) {
     try {
         if (*render) return renderCommand(r);
         if (*bench) return benchCommand(b, std::cout, std::cerr);
+        if (*compare) return compareCommand(c, std::cerr);
+        if (*profile) return profileCommand(p, std::cerr);
     } catch (const InputError& e) {
         std::cerr << "vkshade: " << e.what() << "\n";
         return 2;

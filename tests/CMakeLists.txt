@@ -80,3 +80,9 @@ set_tests_properties(test_leaks PROPERTIES ENVIRONMENT
 add_test(NAME test_render_staging COMMAND test_render)
 set_tests_properties(test_render_staging PROPERTIES ENVIRONMENT
   "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0;VKSHADE_FORCE_STAGING=1")
+
+# `vkshade compare` / `vkshade profile` (pictures.h): the library calls and the command line.
+vkshade_gpu_test(test_pictures test_pictures.cpp)
+target_link_libraries(test_pictures PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
+add_dependencies(test_pictures vkshade_cli)
+target_compile_definitions(test_pictures PRIVATE VKSHADE_CLI_DEFAULT="$<TARGET_FILE:vkshade_cli>")
