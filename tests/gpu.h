@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,31 @@ inline void addObject(Scene& s, Shading shading, glm::vec3 kd = {0.7f, 0.3f, 0.3
     o.material.ks = glm::vec3(0.5f);
     o.material.shininess = 32.0f;
     s.objects.push_back(o);
+}
+
+// Three objects: a fine sphere of about `front` triangles (the first model), a
+// coarse torus close to the camera (big triangles; `others[0]` or the first
+// model) and a second sphere of about `back` triangles behind (`others[1]`).
+// nearCut puts the camera inside the first sphere (near-plane clipping).
+struct World {
+    Scene scene;
+    Geometry geometry;
+};
+
+inline World threeObjects(Shading model, bool nearCut, std::size_t front, std::size_t back,
+                          std::vector<Shading> others = {}) {
+    World w;
+    w.scene = basicScene(128, 96, nearCut ? glm::vec3(0.15f, 0.1f, 1.03f) : glm::vec3(0.3f, 0.6f, 3.2f));
+    addObject(w.scene, model, {0.7f, 0.3f, 0.3f});
+    addObject(w.scene, others.size() > 0 ? others[0] : model, {0.3f, 0.7f, 0.3f});
+    addObject(w.scene, others.size() > 1 ? others[1] : model, {0.3f, 0.3f, 0.8f});
+    w.scene.objects[1].transform.translate = {0.2f, -0.1f, 1.2f};
+    w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
+    w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
+    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(front)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeSphereWithTriangles(back))});
+    return w;
 }
 
 // With VKSHADE_TEST_DUMP=DIR set, writes an image there for a person to look at.

@@ -10,43 +10,21 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-};
+using vkshade::test::CliRun;
+using vkshade::test::slurp;
 
-fs::path tempDir() {
-    fs::path d = fs::temp_directory_path() / ("vkshade-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+fs::path tempDir() { return vkshade::test::scratchDir("cli"); }
 
 // Runs the CLI with arguments (shell-quoted by the caller) and an optional environment prefix.
 CliRun vkshade(const std::string& args, const std::string& env = "") {
-    const char* cli = std::getenv("VKSHADE_CLI");
-    EXPECT_NE(cli, nullptr) << "VKSHADE_CLI is not set (run through ctest)";
-    fs::path dir = tempDir();
-    std::string cmd = env + " '" + std::string(cli ? cli : "vkshade") + "' " + args + " > '" +
-                      (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
-    int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir / "stdout");
-    r.err = slurp(dir / "stderr");
-    return r;
+    return vkshade::test::runCli(tempDir(), args, env);
 }
 
 fs::path source(const std::string& rel) {

@@ -13,48 +13,20 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
+
+#include "cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-    double seconds = 0.0;
-};
+using vkshade::test::CliRun;
+using vkshade::test::slurp;
 
-fs::path tempDir() {
-    fs::path d = fs::temp_directory_path() / ("vkshade-cli-meshes-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+fs::path tempDir() { return vkshade::test::scratchDir("cli-meshes"); }
 
 // Runs the CLI with arguments (shell-quoted by the caller).
-CliRun vkshade(const std::string& args) {
-    const char* cli = std::getenv("VKSHADE_CLI");
-    EXPECT_NE(cli, nullptr) << "VKSHADE_CLI is not set (run through ctest)";
-    fs::path dir = tempDir();
-    std::string cmd = "'" + std::string(cli ? cli : "vkshade") + "' " + args + " > '" + (dir / "stdout").string() +
-                      "' 2> '" + (dir / "stderr").string() + "'";
-    const auto start = std::chrono::steady_clock::now();
-    int status = std::system(cmd.c_str());
-    CliRun r;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir / "stdout");
-    r.err = slurp(dir / "stderr");
-    return r;
-}
+CliRun vkshade(const std::string& args) { return vkshade::test::runCli(tempDir(), args); }
 
 fs::path source(const std::string& rel) {
     const char* dir = std::getenv("VKSHADE_SOURCE_DIR");

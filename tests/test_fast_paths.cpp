@@ -12,27 +12,7 @@
 namespace vkshade::test {
 namespace {
 
-// A sphere in front of a coarse torus (big triangles) and a second sphere,
-// optionally with the camera inside the near sphere (near-plane clipping).
-struct World {
-    Scene scene;
-    Geometry geometry;
-};
-
-World world(Shading model, bool nearCut) {
-    World w;
-    w.scene = basicScene(128, 96, nearCut ? glm::vec3(0.15f, 0.1f, 1.03f) : glm::vec3(0.3f, 0.6f, 3.2f));
-    addObject(w.scene, model, {0.7f, 0.3f, 0.3f});
-    addObject(w.scene, model, {0.3f, 0.7f, 0.3f});
-    addObject(w.scene, model, {0.3f, 0.3f, 0.8f});
-    w.scene.objects[1].transform.translate = {0.2f, -0.1f, 1.2f};
-    w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
-    w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
-    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
-                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
-                                                          meshOf(makeSphereWithTriangles(2000))});
-    return w;
-}
+World world(Shading model, bool nearCut) { return threeObjects(model, nearCut, 3000, 2000); }
 
 std::size_t differingPixels(const Image& a, const Image& b) {
     std::size_t differ = 0;
@@ -64,12 +44,7 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
                     << "not a valuable test: the image is mostly background";
             }
     // A frame of mixed models runs the reference passes in both renderers.
-    World w = world(Shading::Phong, false);
-    w.scene.objects[1].shading = Shading::Gouraud;
-    w.scene.objects[2].shading = Shading::Flat;
-    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
-                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
-                                                          meshOf(makeSphereWithTriangles(2000))});
+    World w = threeObjects(Shading::Phong, false, 3000, 2000, {Shading::Gouraud, Shading::Flat});
     reference.upload(w.geometry);
     fast.upload(w.geometry);
     const FrameParams frame = frameFromScene(w.scene, w.geometry);

@@ -25,25 +25,7 @@ std::unique_ptr<Renderer> splitRenderer(Backend backend) {
 
 // A fine sphere (many batches) in front of a coarse torus close to the camera
 // (big triangles: raster work items), plus a second fine sphere behind.
-struct World {
-    Scene scene;
-    Geometry geometry;
-};
-
-World world(Shading model, bool nearCut) {
-    World w;
-    w.scene = basicScene(128, 96, nearCut ? glm::vec3(0.15f, 0.1f, 1.03f) : glm::vec3(0.3f, 0.6f, 3.2f));
-    addObject(w.scene, model, {0.7f, 0.3f, 0.3f});
-    addObject(w.scene, model, {0.3f, 0.7f, 0.3f});
-    addObject(w.scene, model, {0.3f, 0.3f, 0.8f});
-    w.scene.objects[1].transform.translate = {0.2f, -0.1f, 1.2f};
-    w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
-    w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
-    w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(9000)),
-                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
-                                                          meshOf(makeSphereWithTriangles(6000))});
-    return w;
-}
+World world(Shading model, bool nearCut) { return threeObjects(model, nearCut, 9000, 6000); }
 
 struct Case {
     Backend backend;
