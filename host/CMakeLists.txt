@@ -13,6 +13,7 @@ add_library(vkshade SHARED
   compute_backend.cpp
   bench.cpp
   pictures.cpp
+  outputs.cpp
   raster_backend.cpp
 )
 # The commit `vkshade bench` records, read at configure time (re-run when HEAD moves).

@@ -22,6 +22,7 @@
 
 #include "error.h"
 #include "geometry.h"
+#include "outputs.h"
 #include "procedural.h"
 
 #ifndef VKSHADE_COMMIT
@@ -42,18 +43,6 @@ constexpr int kMaxSize = 65536;                   // as the scene format's limit
 constexpr int kMaxFrames = 100000;
 // The generated mesh's bounding sphere spans this fraction of the narrower field of view.
 constexpr float kFill = 0.85f;
-
-std::vector<std::string> splitList(std::string_view s, char separator = ',') {
-    std::vector<std::string> items;
-    std::size_t start = 0;
-    for (;;) {
-        std::size_t comma = s.find(separator, start);
-        items.emplace_back(s.substr(start, comma == std::string_view::npos ? s.npos : comma - start));
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
-    }
-    return items;
-}
 
 // Parses each comma-separated item of `value` (or of `fallback` when it is
 // empty) with parse; drops repeats, keeps the first order.
@@ -79,69 +68,14 @@ int parseCount(const char* option, const std::string& s, int fallback, int min) 
 }
 
 BenchSize parseBenchSize(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
-        h <= 0 || w > kMaxSize || h > kMaxSize)
-        throw InputError("--size: expected WIDTHxHEIGHT with integers from 1 to " + std::to_string(kMaxSize) +
-                         ", got '" + s + "'");
+    auto [w, h] = parseSize(s);
     return {w, h};
 }
 
-// The folder `file` would be written in must exist and be writable.
-void checkOutput(const char* option, const fs::path& file) {
-    fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError(std::string(option) + ": no folder " + dir.string());
-    if (::access(dir.c_str(), W_OK) != 0)
-        throw InputError(std::string(option) + ": cannot write in " + dir.string());
-}
-
-std::string findOnPath(const std::string& program) {
-    const char* path = std::getenv("PATH");
-    for (const std::string& dir : splitList(path ? path : "", ':')) {
-        fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
-        if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    }
-    return {};
-}
-
-std::string format(const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, v);
-    return buf;
-}
-
-// "name.ext" -> "name.tmp-<pid>.ext" in the same folder, so rename is atomic.
-fs::path temporaryPath(const fs::path& file) {
-    fs::path tmp = file;
-    tmp.replace_filename(file.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                         file.extension().string());
-    return tmp;
-}
-
-void commit(const fs::path& tmp, const fs::path& file) {
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw RenderError("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-    }
-}
-
 void writeFileAtomically(const fs::path& file, const std::string& text) {
-    const fs::path tmp = temporaryPath(file);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw RenderError("cannot write " + tmp.string());
-        }
-    }
-    commit(tmp, file);
+    PendingFiles pending;
+    writeText(pending.add(file), text);
+    pending.commit();
 }
 
 BenchFigure figureOf(std::vector<double> v) {
@@ -398,14 +332,6 @@ void printTable(std::ostream& out, const std::vector<BenchPoint>& points) {
     }
 }
 
-// A gnuplot single-quoted string ('' is a quote inside one).
-std::string gnuplotQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s)
-        q += c == '\'' ? std::string("''") : std::string(1, c);
-    return q + "'";
-}
-
 // Frame time against triangle count (at the largest size) and against pixel
 // count (at the largest triangle count): two panels of one PNG, one line per
 // model and backend, drawn by gnuplot.
@@ -468,7 +394,8 @@ void writePlot(const BenchPlan& plan, const std::vector<BenchPoint>& points) {
     }
     if (block == 0) throw RenderError("--plot: no point has a GPU frame time to plot");
 
-    const fs::path tmp = temporaryPath(plan.plot);
+    PendingFiles pending;
+    const fs::path tmp = pending.add(plan.plot);
     std::ostringstream script;
     script << "set terminal pngcairo size 1600,600 noenhanced font 'sans,10'\n"
            << "set output " << gnuplotQuote(tmp.string()) << "\n"
@@ -482,27 +409,8 @@ void writePlot(const BenchPlan& plan, const std::vector<BenchPoint>& points) {
            << gnuplotQuote("against pixels at " + std::to_string(bigTriangles) + " triangles") << "\n"
            << plots[1] << "\nunset multiplot\nset output\n";
 
-    std::string command = "'"; // sh single quotes; a quote inside becomes '\''
-    for (char c : plan.gnuplot)
-        command += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    command += "'";
-    auto oldPipe = std::signal(SIGPIPE, SIG_IGN); // a dead gnuplot fails the write, not the process
-    FILE* pipe = ::popen(command.c_str(), "w");
-    if (!pipe) {
-        std::signal(SIGPIPE, oldPipe);
-        throw RenderError("--plot: cannot run " + plan.gnuplot);
-    }
-    const std::string text = script.str();
-    bool written = std::fwrite(text.data(), 1, text.size(), pipe) == text.size();
-    int status = ::pclose(pipe);
-    std::signal(SIGPIPE, oldPipe);
-    std::error_code ec;
-    if (!written || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(tmp, ec)) {
-        fs::remove(tmp, ec);
-        throw RenderError("--plot: gnuplot failed" +
-                          (WIFEXITED(status) ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")" : ""));
-    }
-    commit(tmp, plan.plot);
+    runGnuplot(plan.gnuplot, script.str(), tmp, "--plot");
+    pending.commit();
 }
 
 } // namespace
@@ -566,13 +474,13 @@ BenchPlan planBench(const BenchArgs& a) {
     plan.device = a.device;
     plan.json = a.json;
     plan.plot = a.plot;
-    if (!plan.json.empty()) checkOutput("--json", plan.json);
+    if (!plan.json.empty()) checkOutputFolder("--json", plan.json);
     if (!plan.plot.empty()) {
         std::string ext = plan.plot.extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(),
                        [](unsigned char c) { return char(std::tolower(c)); });
         if (ext != ".png") throw InputError("--plot: expected a .png file, got '" + a.plot + "'");
-        checkOutput("--plot", plan.plot);
+        checkOutputFolder("--plot", plan.plot);
         plan.gnuplot = findOnPath("gnuplot");
         if (plan.gnuplot.empty())
             throw std::runtime_error(

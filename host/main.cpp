@@ -1,6 +1,5 @@
 // The vkshade command line: a thin client of the renderer API.
 // Exit codes: 0 success, 1 rendering failed, 2 bad input.
-#include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -10,6 +9,7 @@
 #include "bench.h"
 #include "geometry.h"
 #include "image.h"
+#include "outputs.h"
 #include "pictures.h"
 #include "renderer.h"
 #include "scene.h"
@@ -22,15 +22,6 @@ struct RenderArgs {
     std::string scene, output, shading, size, interpolation, backend = "compute", device;
     bool verbose = false;
 };
-
-// "WxH" -> (W, H); throws InputError.
-std::pair<int, int> parseSize(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
-        throw InputError("--size: expected WIDTHxHEIGHT with positive integers, got '" + s + "'");
-    return {w, h};
-}
 
 int renderCommand(const RenderArgs& a) {
     Scene scene = loadScene(a.scene);

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "outputs.h"
 
 namespace vkshade {
 namespace {
@@ -32,32 +33,8 @@ constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr float kStripLevel = 0.02f; // linear grey of the label strips (sRGB ~40)
 constexpr float kTextLevel = 1.0f;
 constexpr int kMaxColumns = 1024;
-constexpr int kMaxSize = 65536; // the scene format's limit
 // Line colours of the four models, as `bench --plot` draws them.
 constexpr std::array<const char*, 4> kColors = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a"};
-
-std::vector<std::string> splitList(const std::string& s, char separator = ',') {
-    std::vector<std::string> items;
-    std::size_t start = 0;
-    for (;;) {
-        std::size_t comma = s.find(separator, start);
-        items.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return items;
-}
-
-// "WxH" -> (W, H), as `render --size`. Throws InputError.
-std::pair<int, int> parseSize(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
-        h <= 0 || w > kMaxSize || h > kMaxSize)
-        throw InputError("--size: expected WIDTHxHEIGHT with integers from 1 to " + std::to_string(kMaxSize) +
-                         ", got '" + s + "'");
-    return {w, h};
-}
 
 // A non-negative decimal integer, or nullopt.
 std::optional<long> parseInteger(const std::string& s) {
@@ -78,91 +55,6 @@ std::string lowerExtension(const fs::path& file) {
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
-}
-
-// The folder `file` would be written in must exist and be writable.
-void checkOutputFolder(const char* option, const fs::path& file) {
-    fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-        throw InputError(std::string(option) + ": " + file.string() + ": the folder " + dir.string() +
-                         " does not exist");
-    if (::access(dir.c_str(), W_OK) != 0)
-        throw InputError(std::string(option) + ": " + file.string() + ": cannot write in " + dir.string());
-}
-
-std::string findOnPath(const std::string& program) {
-    const char* path = std::getenv("PATH");
-    for (const std::string& dir : splitList(path ? path : "", ':')) {
-        fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
-        if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    }
-    return {};
-}
-
-// "name.ext" -> "name.tmp-<pid>.ext" in the same folder, so rename is atomic.
-fs::path temporaryPath(const fs::path& file) {
-    fs::path tmp = file;
-    tmp.replace_filename(file.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                         file.extension().string());
-    return tmp;
-}
-
-// Temporaries that are removed unless committed (renamed onto their files).
-struct PendingFiles {
-    std::vector<std::pair<fs::path, fs::path>> files; // (temporary, final)
-    ~PendingFiles() {
-        std::error_code ec;
-        for (const auto& f : files)
-            fs::remove(f.first, ec);
-    }
-    void commit() {
-        for (const auto& [tmp, file] : files) {
-            std::error_code ec;
-            fs::rename(tmp, file, ec);
-            if (ec)
-                throw RenderError("cannot rename " + tmp.string() + " to " + file.string() + ": " +
-                                  ec.message());
-        }
-        files.clear();
-    }
-};
-
-void writeText(const fs::path& file, const std::string& text) {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw RenderError("cannot write " + file.string());
-}
-
-// A gnuplot single-quoted string ('' is a quote inside one).
-std::string gnuplotQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s)
-        q += c == '\'' ? std::string("''") : std::string(1, c);
-    return q + "'";
-}
-
-// Feeds `script` to gnuplot, which must write `output`. Throws RenderError.
-void runGnuplot(const std::string& gnuplot, const std::string& script, const fs::path& output) {
-    std::string command = "'"; // sh single quotes; a quote inside becomes '\''
-    for (char c : gnuplot)
-        command += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    command += "'";
-    auto oldPipe = std::signal(SIGPIPE, SIG_IGN); // a dead gnuplot fails the write, not the process
-    FILE* pipe = ::popen(command.c_str(), "w");
-    if (!pipe) {
-        std::signal(SIGPIPE, oldPipe);
-        throw RenderError("-o: cannot run " + gnuplot);
-    }
-    bool written = std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
-    int status = ::pclose(pipe);
-    std::signal(SIGPIPE, oldPipe);
-    std::error_code ec;
-    if (!written || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(output, ec))
-        throw RenderError("-o: gnuplot failed" + (status != -1 && WIFEXITED(status)
-                                                      ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")"
-                                                      : std::string()));
 }
 
 // The scene with the command line's --size applied, its geometry, and a
@@ -195,12 +87,6 @@ Image renderModel(Setup& s, Shading model, std::optional<double>* frameMs = null
         for (const PassTime& p : s.renderer->stats().passes)
             if (p.name == "frame") *frameMs = p.ms;
     return image;
-}
-
-std::string format(const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, fmt, v);
-    return buf;
 }
 
 // Whether window x lies in one of the row's covered spans (ends included).
@@ -472,8 +358,7 @@ int profileCommand(const ProfileArgs& a, std::ostream& err) {
     }
 
     PendingFiles pending;
-    const fs::path plotTmp = temporaryPath(a.output);
-    pending.files.push_back({plotTmp, a.output});
+    const fs::path plotTmp = pending.add(a.output);
     std::ostringstream script;
     script << "set terminal pngcairo size 1000,700 noenhanced font 'sans,10'\n"
            << "set output " << gnuplotQuote(plotTmp.string()) << "\n"
@@ -502,11 +387,9 @@ int profileCommand(const ProfileArgs& a, std::ostream& err) {
     else
         script << "set title 'first difference (slope)'\n";
     script << plotD << "\nunset multiplot\nset output\n";
-    runGnuplot(gnuplot, script.str(), plotTmp);
+    runGnuplot(gnuplot, script.str(), plotTmp, "-o");
     if (!a.json.empty()) {
-        const fs::path jsonTmp = temporaryPath(a.json);
-        pending.files.push_back({jsonTmp, a.json});
-        writeText(jsonTmp, json.dump(1) + "\n");
+        writeText(pending.add(a.json), json.dump(1) + "\n");
     }
     pending.commit();
     return 0;

@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"bad_size", triangleScene(), "--size 0x10", "--size"},
                       BadInput{"bad_shading", triangleScene(), "--shading glossy", "glossy"},
                       BadInput{"bad_format", triangleScene(), "", "xyz", ".xyz"},
-                      BadInput{"huge_image", triangleScene(), "--size 100000x100000", "limit"}),
+                      BadInput{"huge_image", triangleScene(), "--size 60000x60000", "limit"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Cli, OutputIntoAMissingFolderIsRefusedBeforeRendering) {
