@@ -80,6 +80,8 @@ struct PassPush {
     std::uint32_t stride; // invocations per row of workgroups (vk::Groups1D::stride)
     std::uint32_t base;   // global index of the batch's local triangle 0
     std::uint32_t flags;  // shade: kShadeBackground
+    std::uint32_t bandFirst = 0; // compute: the image band's first row
+    std::uint32_t bandRows = 0;  // and its rows
 };
 
 // The uniform block, draw items and lights of one frame.
@@ -119,6 +121,7 @@ struct SplitOptions {
     std::uint64_t maxBatchTriangles = 0;
     std::uint64_t maxWorkItems = 0;
     bool specializeModels = true; // RendererOptions::specializeModels
+    std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 
 std::unique_ptr<BackendImpl> createComputeBackend(vk::Context& ctx, const SplitOptions& split);

@@ -113,7 +113,6 @@ public:
 
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
-        checkStorageSize(f.width, f.height);
         resizeFrame(f.width, f.height);
         ensureWork();
         ensureClipList();
@@ -136,24 +135,33 @@ public:
             vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
             stats.uploadedBytes += sizeof frame;
             if (descriptorsDirty_) writeDescriptors();
-            vk::timerReserve(timer_, ctx_, std::uint32_t(3 + 4 * ranges_.size() + 2 * geometry_.batches.size()));
-            vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) { record(cmd, passes); });
-            std::vector<std::uint32_t> counts(ranges_.size());
-            vk::readBuffer(ctx_, pool_, rangeCounts_, counts.data(), counts.size() * sizeof(std::uint32_t));
+            const std::size_t bands = bandCount();
+            vk::timerReserve(timer_, ctx_,
+                             std::uint32_t(bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size())));
+            vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
+                for (std::uint32_t band = 0; band < bands; ++band) record(cmd, passes, band);
+            });
+            // Per range, the most items any band needed (the list is refilled per band).
+            std::vector<std::uint32_t> all(bands * ranges_.size()), counts(ranges_.size(), 0);
+            vk::readBuffer(ctx_, pool_, rangeCounts_, all.data(), all.size() * sizeof(std::uint32_t));
             stats.workItems = 0;
-            for (std::uint32_t c : counts) stats.workItems += c;
+            for (std::size_t i = 0; i < all.size(); ++i) {
+                stats.workItems += all[i];
+                counts[i % ranges_.size()] = std::max(counts[i % ranges_.size()], all[i]);
+            }
             if (!refit(counts)) break;
         }
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_)) stats.passes.push_back({p.name, p.ms});
         stats.batches = geometry_.batches.size();
         stats.setupRanges = ranges_.size();
+        stats.bands = bandCount();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
-                                  uniformLights_.size;
+                                  uniformLights_.size + image_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
-        return color_;
+        return bandCount() > 1 ? image_ : color_;
     }
 
 private:
@@ -240,8 +248,17 @@ private:
         return true;
     }
 
-    void record(VkCommandBuffer cmd, const ModelPasses& passes) {
-        vk::timerBegin(timer_, cmd);
+    // One band of the image (all of it unless it exceeds one storage buffer):
+    // every pass over the band's rows, into the band's visibility and colour
+    // buffers; with several bands, the colour is then copied into the image.
+    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band) {
+        const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
+        if (band == 0) vk::timerBegin(timer_, cmd);
+        if (band > 0) // the previous band's shade writes and copy are done with these buffers
+            computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                           VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         // Empty visibility is all ones: depth bits 0xffffffff exceed every depth in [0, 1).
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
         vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0u);
@@ -253,6 +270,8 @@ private:
         auto run1D = [&](const vk::Program& p, PassPush push, std::uint64_t invocations) {
             vk::Groups1D groups = vk::groups1D(ctx_, p, invocations);
             push.stride = groups.stride;
+            push.bandFirst = bandFirst;
+            push.bandRows = bandRows;
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
             vk::dispatch1D(cmd, groups);
@@ -266,9 +285,11 @@ private:
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
-            run1D(passes.vertex, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
-            passBarrier(cmd);
-            vk::timerMark(timer_, cmd, "vertex");
+            if (band == 0) { // each batch keeps its vertexOut for the later bands
+                run1D(passes.vertex, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
+                passBarrier(cmd);
+                vk::timerMark(timer_, cmd, "vertex");
+            }
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r) {
                 const SetupRange& range = ranges_[r];
@@ -279,7 +300,7 @@ private:
 
                 // args: push.count is the x limit; the clip and raster passes' row stride follows from it.
                 const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
-                PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, batch.firstTriangle, 0};
+                PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, batch.firstTriangle, 0, bandFirst, bandRows};
                 auto args = [&] {
                     vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
                     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
@@ -306,7 +327,8 @@ private:
                 computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                                VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
                                VK_PIPELINE_STAGE_TRANSFER_BIT);
-                VkBufferCopy copy = {offsetof(Counters, workCount), r * sizeof(std::uint32_t), sizeof(std::uint32_t)};
+                VkBufferCopy copy = {offsetof(Counters, workCount), (band * ranges_.size() + r) * sizeof(std::uint32_t),
+                                     sizeof(std::uint32_t)};
                 vkCmdCopyBuffer(cmd, counters_.buffer, rangeCounts_.buffer, 1, &copy);
                 // The fill must follow the copy's read (same stage: an execution dependency).
                 VkMemoryBarrier readDone = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -324,13 +346,22 @@ private:
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
-            PassPush push = {batch.triangleCount, 0, 0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u};
+            PassPush push = {batch.triangleCount, 0,        0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u,
+                             bandFirst,          bandRows};
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.shade.pipeline);
-            vk::dispatch2D(cmd, passes.shade, width_, height_);
+            vk::dispatch2D(cmd, passes.shade, width_, bandRows);
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
+        }
+        if (bandCount() > 1) { // the band's rows into the image
+            computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+            const VkDeviceSize row = VkDeviceSize(width_) * sizeof(glm::vec4);
+            VkBufferCopy copy = {0, bandFirst * row, bandRows * row};
+            vkCmdCopyBuffer(cmd, color_.buffer, image_.buffer, 1, &copy);
+            vk::timerMark(timer_, cmd, "band copy");
         }
 
         // Results are read by copies (staging) or by the host (mapped memory).
@@ -340,27 +371,39 @@ private:
                        VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
     }
 
-    // The per-pixel buffers are storage buffers: each must fit one binding.
-    void checkStorageSize(int width, int height) const {
-        const std::uint64_t limit = maxStorageBufferBytes(ctx_);
-        const std::uint64_t colour = std::uint64_t(width) * std::uint64_t(height) * 16;
-        if (colour > limit)
-            throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) + " needs a " +
-                             std::to_string(colour / 1048576) + " MiB colour buffer, beyond the device's limit of " +
-                             std::to_string(limit / 1048576) +
-                             " MiB for one storage buffer (maxStorageBufferRange, maxMemoryAllocationSize)");
-    }
+    // Bands of the image: the per-pixel buffers are storage buffers, so an
+    // image whose colour (16 bytes a pixel) exceeds one binding is rendered
+    // in bands of rows that each fit (or of maxBandRows, for tests), and each
+    // band's colour is copied into one image buffer.
+    std::uint32_t bandCount() const { return bandRows_ ? (height_ + bandRows_ - 1) / bandRows_ : 1; }
 
     void resizeFrame(int width, int height) {
         if (std::uint32_t(width) == width_ && std::uint32_t(height) == height_) return;
+        const std::uint64_t row = std::uint64_t(width) * sizeof(glm::vec4);
+        std::uint64_t rows = std::min<std::uint64_t>(maxStorageBufferBytes(ctx_) / row, std::uint64_t(height));
+        if (split_.maxBandRows > 0) rows = std::min<std::uint64_t>(rows, split_.maxBandRows);
+        if (rows == 0)
+            throw InputError("image width " + std::to_string(width) + " needs " + std::to_string(row) +
+                             " bytes of colour a row, beyond the device's limit of " +
+                             std::to_string(maxStorageBufferBytes(ctx_)) +
+                             " for one storage buffer (maxStorageBufferRange, maxMemoryAllocationSize)");
+        const bool banded = rows < std::uint64_t(height);
+        if (banded && ctx_.maxAllocationSize > 0 && row * height > ctx_.maxAllocationSize)
+            throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) + " needs a " +
+                             std::to_string(row * height / 1048576) + " MiB image, beyond the device's limit of " +
+                             std::to_string(ctx_.maxAllocationSize / 1048576) +
+                             " MiB for one allocation (maxMemoryAllocationSize)");
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(visibility_, ctx_);
         vk::destroyBuffer(color_, ctx_);
-        width_ = height_ = 0; // until both buffers exist
+        vk::destroyBuffer(image_, ctx_);
+        width_ = height_ = bandRows_ = 0; // until every buffer exists
         descriptorsDirty_ = true;
-        const std::size_t pixels = std::size_t(width) * height;
+        const std::size_t pixels = std::size_t(width) * rows;
         vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        if (banded) vk::createBuffer(image_, ctx_, row * height, 0, vk::MemoryUse::Device);
+        bandRows_ = std::uint32_t(rows);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
         height_ = height;
@@ -398,9 +441,9 @@ private:
                          vk::MemoryUse::Device);
     }
 
-    // One item count per setup range, read back after the frame.
+    // One item count per setup range and band, read back after the frame.
     void growRangeCounts() {
-        const std::size_t bytes = std::max<std::size_t>(ranges_.size(), 1) * sizeof(std::uint32_t);
+        const std::size_t bytes = std::max<std::size_t>(ranges_.size() * bandCount(), 1) * sizeof(std::uint32_t);
         if (rangeCounts_.size >= bytes) return;
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(rangeCounts_, ctx_);
@@ -430,7 +473,7 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_})
+                              &color_, &clipList_, &image_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -453,8 +496,10 @@ private:
     std::vector<SetupRange> ranges_; // in batch order
     vk::Buffer frame_, counters_, rangeCounts_, lights_, visibility_, work_, color_;
     vk::Buffer clipList_;      // uint per triangle of the longest setup range
+    vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
     vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
+    std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;
     std::size_t lightBytes_ = 0;

@@ -79,6 +79,9 @@ struct RendererOptions {
     // model, run passes specialized for it (the fast path); false keeps the
     // passes that handle every model, the reference the tests compare with.
     bool specializeModels = true;
+    // Compute backend: an image whose colour exceeds one storage buffer is
+    // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
+    std::size_t maxBandRows = 0;
 };
 
 // Everything a frame needs besides the geometry.
@@ -113,6 +116,7 @@ struct FrameStats {
     int attempts = 1;                  // compute: frames rendered to fit the work list
     std::size_t batches = 1;           // geometry batches (buffers of one batch each)
     std::size_t setupRanges = 1;       // compute: setup -> raster ranges over the batches
+    std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
 };
 

@@ -31,6 +31,8 @@ layout(push_constant) uniform Push {
     uint stride; // invocations per row of workgroups (vk::Groups1D::stride)
     uint base;   // global index of the batch's local triangle 0 (visibility keys are global)
     uint flags;  // shade: kShadeBackground
+    uint bandFirst; // the image band this frame pass works on: its first row
+    uint bandRows;  // and its rows (the visibility and colour buffers hold these rows only)
 } push;
 
 // Specialization constant 2: kFrameModelAny, or the shading model of every

@@ -117,7 +117,8 @@ struct Setup {
 int floorShift8(int v) { return v >> 8; } // floor(v / 256): arithmetic shift
 
 // Clip, project, snap, cull and bound one triangle. False when it covers
-// nothing: clipped away, zero area after snapping, culled, or off the image.
+// nothing: clipped away, zero area after snapping, culled, or off the image
+// band (push.bandFirst, push.bandRows).
 bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
     Polygon p;
     s.n = 0;
@@ -148,8 +149,9 @@ bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
     // Pixel x is inside [lo, hi] when lo <= 256 x + 128 <= hi.
     ivec2 first = ivec2(floorShift8(lo.x - 128 + 255), floorShift8(lo.y - 128 + 255));
     ivec2 last = ivec2(floorShift8(hi.x - 128), floorShift8(hi.y - 128));
-    first = max(first, ivec2(0));
-    last = min(last, ivec2(frame.size.xy) - 1);
+    // The image band of this pass (the whole image unless it exceeds one storage buffer).
+    first = max(first, ivec2(0, int(push.bandFirst)));
+    last = min(last, ivec2(int(frame.size.x) - 1, int(push.bandFirst + push.bandRows) - 1));
     if (first.x > last.x || first.y > last.y) return false;
     s.bounds = ivec4(first, last);
 
@@ -213,7 +215,7 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
             z = max(z, 0.0);
             if (!(z < 1.0)) continue;
             uint bits = floatBitsToUint(z);
-            uint index = uint(y) * width + uint(x);
+            uint index = uint(y - int(push.bandFirst)) * width + uint(x); // band-relative
             // A plain read of the depth word first: values only decrease, so a
             // stale read can only cost an atomic, never skip a winning one.
             if (bits > visibilityWords[2u * index + 1u]) continue;

@@ -111,9 +111,10 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
 }
 
 void main() {
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x >= int(frame.size.x) || pixel.y >= int(frame.size.y)) return;
-    uint index = uint(pixel.y) * frame.size.x + uint(pixel.x);
+    // Rows of the image band (push.bandFirst, push.bandRows); its buffers start at its first row.
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy) + ivec2(0, int(push.bandFirst));
+    if (pixel.x >= int(frame.size.x) || gl_GlobalInvocationID.y >= push.bandRows) return;
+    uint index = gl_GlobalInvocationID.y * frame.size.x + uint(pixel.x);
     uint64_t key = visibility[index];
     vec3 color = frame.background.xyz;
     // One dispatch per batch: it shades the pixels its triangles won (and, for

@@ -1,8 +1,10 @@
-// Splitting big meshes and busy frames: geometry beyond one buffer goes to
-// the device in batches, and a compute frame whose raster work overflows the
-// work list at its limit runs setup over several triangle ranges. Neither may
-// change a single bit of the image: every case renders once unsplit and once
-// with caps that force many batches and ranges, and the two must be equal.
+// Splitting big meshes, busy frames and big images: geometry beyond one
+// buffer goes to the device in batches, a compute frame whose raster work
+// overflows the work list at its limit runs setup over several triangle
+// ranges, and a compute image beyond one storage buffer is rendered in bands
+// of rows. None may change a single bit of the image: every case renders once
+// unsplit and once with caps that force many batches, ranges and bands, and
+// the two must be equal.
 #include <cstring>
 #include <memory>
 #include <string>
@@ -13,6 +15,7 @@ namespace vkshade::test {
 namespace {
 
 constexpr std::size_t kBatchTriangles = 700;
+constexpr std::size_t kBandRows = 13; // 96 rows: 8 bands, the last of 5 rows
 
 std::unique_ptr<Renderer> splitRenderer(Backend backend) {
     RendererOptions o;
@@ -80,6 +83,7 @@ TEST_P(Split, SameBitsAsOneBatch) {
     if (c.backend == Backend::Compute && !c.nearCut) {
         EXPECT_GT(stats.setupRanges, stats.batches) << "the torus's big triangles should overflow the work list";
     }
+
     dumpImage(image, caseName({c, 0}));
 
     ASSERT_EQ(image.pixels.size(), expected.pixels.size());
@@ -105,29 +109,73 @@ TEST_P(Split, SameBitsAsOneBatch) {
 
 INSTANTIATE_TEST_SUITE_P(Matrix, Split, ::testing::ValuesIn(cases()), caseName);
 
+// Bands of rows (what an image beyond one storage buffer takes) change no
+// bit of the compute image: each case once whole and once in bands of 13 rows.
+TEST(SplitBands, SameBitsAsOneBand) {
+    RendererOptions o;
+    o.validation = true;
+    o.maxBandRows = kBandRows;
+    Renderer banded(o);
+    Renderer& whole = rendererFor(Backend::Compute);
+    for (const Case& c : cases()) {
+        if (c.backend != Backend::Compute) continue;
+        SCOPED_TRACE(caseName({c, 0}));
+        World w = world(c.model, c.nearCut);
+        w.scene.interpolation = c.interpolation;
+        w.scene.cull = c.cull;
+        const FrameParams frame = frameFromScene(w.scene, w.geometry);
+        whole.upload(w.geometry);
+        banded.upload(w.geometry);
+        Image expected = whole.render(frame), image = banded.render(frame);
+        EXPECT_EQ(whole.stats().bands, 1u);
+        EXPECT_EQ(banded.stats().bands, (std::size_t(w.scene.height) + kBandRows - 1) / kBandRows);
+        ASSERT_EQ(image.pixels.size(), expected.pixels.size());
+        EXPECT_EQ(std::memcmp(image.pixels.data(), expected.pixels.data(), image.pixels.size() * sizeof(glm::vec4)), 0)
+            << "the banded image differs from the whole one";
+        EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4);
+    }
+    for (Renderer* r : {&banded, &whole})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // The compute backend's per-pixel buffers are storage buffers: an image whose
-// colour buffer exceeds what one storage buffer may hold is refused before
-// anything is allocated, with the limit in the message.
-TEST(SplitLimits, ImageBeyondOneStorageBufferIsRefused) {
-    Renderer& r = rendererFor(Backend::Compute);
+// colour buffer exceeds what one storage buffer may hold (lavapipe: 128 MiB,
+// 8.4M pixels) renders in bands of rows, and agrees with the raster backend.
+TEST(SplitLimits, ImageBeyondOneStorageBufferRendersInBands) {
     Scene s = basicScene(64, 48, {0.0f, 0.0f, 3.0f});
     addObject(s, Shading::Phong);
-    Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphere(1.0f, 8, 16))});
-    r.upload(g);
+    Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphere(1.0f, 24, 48))});
+    // 5120x2880: 225 MiB of colour, within the raster backend's memory budget on lavapipe.
     FrameParams f = frameFromScene(s, g);
-    // 16 bytes a pixel; lavapipe allows 128 MiB per storage buffer.
-    f.width = 8192;
-    f.height = 4096 + 64;
-    try {
-        r.render(f);
-        GTEST_SKIP() << "this device binds a " << f.width << "x" << f.height << " colour buffer";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("maxStorageBufferRange"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("8192x4160"), std::string::npos) << e.what();
+    f.width = 5120;
+    f.height = 2880;
+    std::map<Backend, Image> images;
+    for (Backend b : {Backend::Compute, Backend::Raster}) {
+        Renderer& r = rendererFor(b);
+        r.upload(g);
+        images[b] = r.render(f);
+        for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        if (b == Backend::Compute && r.stats().bands == 1 && r.deviceName().find("llvmpipe") == std::string::npos)
+            GTEST_SKIP() << r.deviceName() << " binds the whole colour buffer";
+        if (b == Backend::Compute) EXPECT_GE(r.stats().bands, 2u);
     }
-    // The renderer is still usable.
-    Image ok = r.render(frameFromScene(s, g));
-    EXPECT_GT(countNonBackground(ok, s.background), 500u);
+    Comparison cmp = compareImages(images[Backend::Compute], images[Backend::Raster]);
+    EXPECT_TRUE(cmp.agrees) << cmp.report;
+
+    // 7680x4320 (506 MiB of colour) through the compute backend: the unit
+    // sphere at distance 3 with fov_y 45 is a disc of radius
+    // tan(asin(1/3)) / tan(22.5 deg) * 2160 = 1843.6 pixels.
+    Renderer& r = rendererFor(Backend::Compute);
+    f.width = 7680;
+    f.height = 4320;
+    Image big = r.render(f);
+    EXPECT_GE(r.stats().bands, 4u);
+    const double disc = 3.14159265 * 1843.6 * 1843.6;
+    EXPECT_NEAR(double(countNonBackground(big, s.background)), disc, 0.01 * disc);
+    // The renderer goes back to one band for a small image.
+    Image small = r.render(frameFromScene(s, g));
+    EXPECT_EQ(r.stats().bands, 1u);
+    EXPECT_GT(countNonBackground(small, s.background), 500u);
     for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
