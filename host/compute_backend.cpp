@@ -84,7 +84,10 @@ public:
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
-            vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1);
+            // Constants 2-4 of bindings.h: any model (unused), clipping, storage lights (unused).
+            const std::uint32_t noClipping[] = {kFrameModelAny, 0, 1}, clipping[] = {kFrameModelAny, 1, 1};
+            vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, noClipping);
+            vk::createComputeProgram(rasterClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, clipping);
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -318,7 +321,11 @@ private:
                 args();
                 vk::timerMark(timer_, cmd, "args");
 
+                // The items of unclipped triangles, then those of clipped ones (raster.comp).
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster_.pipeline);
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+                passBarrier(cmd); // both update the visibility buffer
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, rasterClipped_.pipeline);
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "raster");
@@ -479,7 +486,7 @@ private:
         vk::destroyTimer(timer_, ctx_);
         for (ModelPasses& m : passes_)
             for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
-        for (vk::Program* p : {&args_, &raster_}) vk::destroyProgram(*p, ctx_);
+        for (vk::Program* p : {&args_, &raster_, &rasterClipped_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
         pool_ = VK_NULL_HANDLE;
@@ -489,7 +496,7 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program args_, raster_;
+    vk::Program args_, raster_, rasterClipped_;
     ModelPasses passes_[kFrameModelAny + 1]; // by frame model
     vk::Timer timer_;
     GpuGeometry geometry_;

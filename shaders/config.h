@@ -29,6 +29,10 @@ VKSHADE_CONST(int, kMaxPolygon, 9);
 // whose bounding box holds at most kSmallTrianglePixels pixels are rasterized
 // by their setup invocation directly.
 VKSHADE_CONST(uint, kTileSize, 16u);
+// A work item's tile is x | y << 16 (at most 4096 tiles a side); this bit
+// marks the items of a triangle that needed clipping, which the raster pass
+// with clipping takes (the one without clipping code takes the others).
+VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 VKSHADE_CONST(uint, kSmallTrianglePixels, 256u);
 
 // Triangles one setup invocation handles in turn (amortises its fixed cost).

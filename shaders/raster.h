@@ -123,29 +123,32 @@ bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
     Polygon p;
     s.n = 0;
     if (!clipTriangle(c0, c1, c2, p)) return false;
-    s.n = p.n;
+    // Without clipping the polygon is the triangle: a constant 3 lets the
+    // compiler unroll every loop and keep the arrays in registers.
+    int n = kClipping ? p.n : 3;
+    s.n = n;
     float z[kMaxPolygon];
-    for (int k = 0; k < p.n; ++k) {
+    for (int k = 0; k < n; ++k) {
         s.v[k] = snapWindow(p.clip[k]);
         z[k] = p.clip[k].z / p.clip[k].w;
     }
     // Twice the signed area in 1/256^2 pixel units (y down): < 0 is counter-clockwise
     // as the viewer sees it, i.e. front-facing (Vulkan's positive area).
     int64_t area = 0;
-    for (int k = 1; k + 1 < p.n; ++k) {
+    for (int k = 1; k + 1 < n; ++k) {
         i64vec2 e1 = i64vec2(s.v[k] - s.v[0]), e2 = i64vec2(s.v[k + 1] - s.v[0]);
         area += e1.x * e2.y - e1.y * e2.x;
     }
     if (area == 0) return false;
     if (frame.options.y == kCullBack && area > 0) return false;
     if (area < 0) { // reverse so that the area is positive
-        for (int k = 0; k < p.n / 2; ++k) {
-            ivec2 tv = s.v[k]; s.v[k] = s.v[p.n - 1 - k]; s.v[p.n - 1 - k] = tv;
-            float tz = z[k]; z[k] = z[p.n - 1 - k]; z[p.n - 1 - k] = tz;
+        for (int k = 0; k < n / 2; ++k) {
+            ivec2 tv = s.v[k]; s.v[k] = s.v[n - 1 - k]; s.v[n - 1 - k] = tv;
+            float tz = z[k]; z[k] = z[n - 1 - k]; z[n - 1 - k] = tz;
         }
     }
     ivec2 lo = s.v[0], hi = s.v[0];
-    for (int k = 1; k < p.n; ++k) { lo = min(lo, s.v[k]); hi = max(hi, s.v[k]); }
+    for (int k = 1; k < n; ++k) { lo = min(lo, s.v[k]); hi = max(hi, s.v[k]); }
     // Pixel x is inside [lo, hi] when lo <= 256 x + 128 <= hi.
     ivec2 first = ivec2(floorShift8(lo.x - 128 + 255), floorShift8(lo.y - 128 + 255));
     ivec2 last = ivec2(floorShift8(hi.x - 128), floorShift8(hi.y - 128));
@@ -158,7 +161,7 @@ bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
     // Depth plane from the fan triangle (0, k, k+1) of largest area.
     int best = 1;
     float bestArea = -1.0;
-    for (int k = 1; k + 1 < p.n; ++k) {
+    for (int k = 1; k + 1 < n; ++k) {
         vec2 e1 = vec2(s.v[k] - s.v[0]), e2 = vec2(s.v[k + 1] - s.v[0]);
         float a = abs(e1.x * e2.y - e1.y * e2.x);
         if (a > bestArea) { bestArea = a; best = k; }
@@ -186,8 +189,9 @@ EdgeRow edgeRow(Setup s, int y, int x0) {
     EdgeRow r;
     int64_t py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
     int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2;
-    for (int k = 0; k < s.n; ++k) {
-        ivec2 a = s.v[k], b = s.v[k + 1 == s.n ? 0 : k + 1];
+    int n = kClipping ? s.n : 3; // see setupTriangle
+    for (int k = 0; k < n; ++k) {
+        ivec2 a = s.v[k], b = s.v[k + 1 == n ? 0 : k + 1];
         int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
         bool topLeft = dy < 0 || (dy == 0 && dx > 0);
         r.e[k] = dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
@@ -206,7 +210,7 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
         float dy = float(y) + 0.5 - s.depthOrigin.y;
         for (int x = rect.x; x <= rect.z; ++x) {
             bool inside = true;
-            for (int k = 0; k < s.n; ++k) {
+            for (int k = 0; k < (kClipping ? s.n : 3); ++k) {
                 inside = inside && r.e[k] >= 0;
                 r.e[k] += r.step[k];
             }

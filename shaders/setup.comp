@@ -42,7 +42,7 @@ void setupOne(uint t) {
     uint capacity = frame.counts.w;
     for (uint k = 0u; k < count && base + k < capacity; ++k) {
         uvec2 tile = tile0 + uvec2(k % across, k / across);
-        work[base + k] = uvec2(t, tile.x | (tile.y << 16));
+        work[base + k] = uvec2(t, tile.x | (tile.y << 16) | (kClipping ? kClippedItem : 0u));
     }
 }
 
