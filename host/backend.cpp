@@ -114,9 +114,10 @@ gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std:
     g.size = glm::uvec4(f.width, f.height, (f.width + gpu::kTileSize - 1) / gpu::kTileSize,
                         (f.height + gpu::kTileSize - 1) / gpu::kTileSize);
     g.counts = glm::uvec4(vertexCount, triangleCount, std::uint32_t(f.lights.size()), 0);
-    g.options = glm::uvec4(f.interpolation == Interpolation::Perspective ? gpu::kInterpolationPerspective
-                                                                         : gpu::kInterpolationScreen,
-                           f.cull == Cull::Back ? gpu::kCullBack : gpu::kCullNone, 0, 0);
+    g.options =
+        glm::uvec4(f.interpolation == Interpolation::Perspective ? gpu::kInterpolationPerspective
+                                                                 : gpu::kInterpolationScreen,
+                   f.cull == Cull::Back ? gpu::kCullBack : gpu::kCullNone, 0, f.twoSided ? 1u : 0u);
     return g;
 }
 
@@ -131,7 +132,9 @@ std::vector<gpu::ItemGpu> makeItemsGpu(const FrameParams& f, std::uint32_t itemC
         items[i].ka = glm::vec4(m.ka, 0.0f);
         items[i].kd = glm::vec4(m.kd, 0.0f);
         items[i].ks = glm::vec4(m.ks, m.shininess);
-        items[i].info = glm::uvec4(std::uint32_t(f.shading[i]), 0, 0, 0);
+        items[i].info =
+            glm::uvec4(std::uint32_t(f.shading[i]),
+                       m.specular == Specular::Blinn ? gpu::kSpecularBlinn : gpu::kSpecularPhong, 0, 0);
     }
     return items;
 }
@@ -145,12 +148,21 @@ std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f) {
     std::vector<gpu::LightGpu> lights(std::max<std::size_t>(f.lights.size(), 1));
     for (std::size_t i = 0; i < f.lights.size(); ++i) {
         const Light& l = f.lights[i];
-        if (l.type == Light::Type::Point)
-            lights[i].position = glm::vec4(l.position, 1.0f);
+        gpu::LightGpu& g = lights[i];
+        if (l.type == Light::Type::Directional)
+            g.position = glm::vec4(-glm::normalize(l.direction), 0.0f);
         else
-            lights[i].position = glm::vec4(-glm::normalize(l.direction), 0.0f);
-        lights[i].intensity = glm::vec4(l.intensity, 0.0f);
-        lights[i].attenuation = glm::vec4(l.attenuation, 0.0f);
+            g.position = glm::vec4(l.position, 1.0f);
+        g.intensity = glm::vec4(l.intensity, 0.0f);
+        g.attenuation = glm::vec4(l.attenuation, 0.0f);
+        // A point light is the spot that holds every direction, with e = 0 (lighting.h).
+        g.spot = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+        if (l.type == Light::Type::Spot) {
+            // In double: a direction near FLT_MAX or 1e-40 normalises without overflow or underflow.
+            g.spot = glm::vec4(glm::vec3(glm::normalize(glm::dvec3(l.direction))),
+                               float(std::cos(glm::radians(double(l.coneDeg)))));
+            g.attenuation.w = l.exponent;
+        }
     }
     return lights;
 }

@@ -152,6 +152,7 @@ Geometry build(const Scene& scene, std::span<const Mesh* const> meshes) {
             if (o.kd) item.material.kd = *o.kd;
             if (o.ks) item.material.ks = *o.ks;
             if (o.shininess) item.material.shininess = *o.shininess;
+            if (o.specular) item.material.specular = *o.specular;
             item.shading = object.shading.value_or(scene.shading);
             if (g.triangles.size() + part.triangles.size() > kMaxIndex)
                 throw InputError(name + ": too many triangles in the scene");

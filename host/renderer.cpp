@@ -23,6 +23,7 @@ FrameParams frameFromScene(const Scene& scene, const Geometry& geometry, std::op
     f.camera = scene.camera;
     f.interpolation = scene.interpolation;
     f.cull = scene.cull;
+    f.twoSided = scene.twoSided;
     f.ambient = scene.ambient;
     f.lights = scene.lights;
     for (const DrawItem& item : geometry.items) {

@@ -92,6 +92,7 @@ struct FrameParams {
     Camera camera;
     Interpolation interpolation = Interpolation::Screen;
     Cull cull = Cull::None;
+    bool twoSided = false; // flip a normal facing away from the eye before lighting
     glm::vec3 ambient{0.0f};
     std::vector<Light> lights;
     std::vector<Material> materials; // one per draw item of the uploaded geometry

@@ -43,8 +43,9 @@ constexpr EnumName<Interpolation> kInterpolationNames[] = {{"screen", Interpolat
 constexpr EnumName<NormalsMode> kNormalsNames[] = {
     {"auto", NormalsMode::Auto}, {"average", NormalsMode::Average}, {"provided", NormalsMode::Provided}};
 constexpr EnumName<Cull> kCullNames[] = {{"none", Cull::None}, {"back", Cull::Back}};
-constexpr EnumName<Light::Type> kLightTypeNames[] = {{"point", Light::Type::Point},
-                                                     {"directional", Light::Type::Directional}};
+constexpr EnumName<Light::Type> kLightTypeNames[] = {
+    {"point", Light::Type::Point}, {"directional", Light::Type::Directional}, {"spot", Light::Type::Spot}};
+constexpr EnumName<Specular> kSpecularNames[] = {{"phong", Specular::Phong}, {"blinn", Specular::Blinn}};
 
 template <typename E, std::size_t N>
 std::optional<E> lookUp(const EnumName<E> (&names)[N], std::string_view s) {
@@ -305,6 +306,11 @@ class SceneReader {
         return r;
     }
 
+    bool boolean(const Json& v, const Pointer& p) const {
+        if (!v.is_boolean()) fail(p, std::string("expected a boolean, got ") + typeName(v));
+        return v.get<bool>();
+    }
+
     std::string string(const Json& v, const Pointer& p) const {
         if (!v.is_string()) fail(p, std::string("expected a string, got ") + typeName(v));
         return v.get<std::string>();
@@ -324,8 +330,8 @@ class SceneReader {
         Pointer p;
         expectObject(root, p);
         checkKeys(root, p,
-                  {"version", "image", "camera", "shading", "interpolation", "normals", "cull", "ambient",
-                   "lights", "objects"});
+                  {"version", "image", "camera", "shading", "interpolation", "normals", "cull", "two_sided",
+                   "ambient", "lights", "objects"});
         Scene s;
         s.file = file;
         if (const Json* v = find(root, "version")) {
@@ -339,6 +345,7 @@ class SceneReader {
             s.interpolation = choice(*v, p / "interpolation", kInterpolationNames);
         if (const Json* v = find(root, "normals")) s.normals = choice(*v, p / "normals", kNormalsNames);
         if (const Json* v = find(root, "cull")) s.cull = choice(*v, p / "cull", kCullNames);
+        if (const Json* v = find(root, "two_sided")) s.twoSided = boolean(*v, p / "two_sided");
         if (const Json* v = find(root, "ambient")) s.ambient = nonNegative(*v, p / "ambient");
         if (const Json* v = find(root, "lights")) {
             if (!v->is_array()) fail(p / "lights", std::string("expected an array, got ") + typeName(*v));
@@ -428,17 +435,32 @@ class SceneReader {
         expectObject(v, p);
         Light l;
         l.type = choice(require(v, p, "type"), p / "type", kLightTypeNames);
-        if (l.type == Light::Type::Point) {
+        if (l.type == Light::Type::Point)
             checkKeys(v, p, {"type", "position", "intensity", "attenuation"},
                       "not allowed for a point light");
+        else if (l.type == Light::Type::Spot)
+            checkKeys(v, p,
+                      {"type", "position", "direction", "cone_deg", "exponent", "intensity", "attenuation"},
+                      "not allowed for a spot light");
+        else
+            checkKeys(v, p, {"type", "direction", "intensity"}, "not allowed for a directional light");
+        if (l.type != Light::Type::Directional) {
             l.position = vec3(require(v, p, "position"), p / "position");
             if (const Json* a = find(v, "attenuation")) {
                 l.attenuation = nonNegative(*a, p / "attenuation");
                 if (l.attenuation == glm::vec3(0.0f)) fail(p / "attenuation", "must not be all zero");
             }
-        } else {
-            checkKeys(v, p, {"type", "direction", "intensity"}, "not allowed for a directional light");
-            l.direction = nonZero(require(v, p, "direction"), p / "direction");
+        }
+        if (l.type != Light::Type::Point) l.direction = nonZero(require(v, p, "direction"), p / "direction");
+        if (l.type == Light::Type::Spot) {
+            const Json& cone = require(v, p, "cone_deg");
+            double d = number(cone, p / "cone_deg");
+            l.coneDeg = static_cast<float>(d);
+            // Checked as the float too: 1e-46 is > 0 but rounds to 0.
+            if (!(d > 0.0 && d <= 90.0 && l.coneDeg > 0.0f))
+                fail(p / "cone_deg", "must be in (0, 90] degrees, got " + cone.dump());
+            if (const Json* e = find(v, "exponent"))
+                l.exponent = static_cast<float>(numberAtLeast(*e, p / "exponent", 0.0));
         }
         if (const Json* i = find(v, "intensity")) l.intensity = nonNegative(*i, p / "intensity");
         return l;
@@ -470,13 +492,14 @@ class SceneReader {
 
     MaterialOverride readMaterial(const Json& v, const Pointer& p) const {
         expectObject(v, p);
-        checkKeys(v, p, {"ka", "kd", "ks", "shininess"});
+        checkKeys(v, p, {"ka", "kd", "ks", "shininess", "specular"});
         MaterialOverride m;
         if (const Json* a = find(v, "ka")) m.ka = nonNegative(*a, p / "ka");
         if (const Json* a = find(v, "kd")) m.kd = nonNegative(*a, p / "kd");
         if (const Json* a = find(v, "ks")) m.ks = nonNegative(*a, p / "ks");
         if (const Json* a = find(v, "shininess"))
             m.shininess = static_cast<float>(numberAtLeast(*a, p / "shininess", 0.0));
+        if (const Json* a = find(v, "specular")) m.specular = choice(*a, p / "specular", kSpecularNames);
         return m;
     }
 

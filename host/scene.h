@@ -26,25 +26,36 @@ struct Camera {
 };
 
 struct Light {
-    enum class Type { Point, Directional };
+    enum class Type { Point, Directional, Spot };
     Type type = Type::Point;
-    glm::vec3 position{0.0f};  // point lights
-    glm::vec3 direction{0.0f, -1.0f, 0.0f}; // directional lights: the direction light travels
+    glm::vec3 position{0.0f}; // point and spot lights
+    // Directional lights: the direction light travels; spot lights: the cone's
+    // axis, from the light into the scene. Non-zero; its length does not matter.
+    glm::vec3 direction{0.0f, -1.0f, 0.0f};
     glm::vec3 intensity{1.0f};
-    glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // f = 1 / (c + l*d + q*d^2)
+    glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // point and spot: f = 1 / (c + l*d + q*d^2)
+    // Spot lights: the cone's half-angle in degrees, (0, 90], and the falloff
+    // exponent e >= 0 of s = (-L.D)^e inside the cone (docs/scene-format.md).
+    float coneDeg = 45.0f;
+    float exponent = 0.0f;
 };
+
+// The specular term: Phong's max(R.V, 0)^n or Blinn's max(N.H, 0)^n.
+enum class Specular { Phong, Blinn };
 
 struct Material {
     glm::vec3 ka{0.2f};
     glm::vec3 kd{0.8f};
     glm::vec3 ks{0.5f};
     float shininess = 32.0f;
+    Specular specular = Specular::Phong;
 };
 
 // A scene's material block overrides the mesh's own material field by field.
 struct MaterialOverride {
     std::optional<glm::vec3> ka, kd, ks;
     std::optional<float> shininess;
+    std::optional<Specular> specular;
 };
 
 struct Transform {
@@ -70,6 +81,9 @@ struct Scene {
     Interpolation interpolation = Interpolation::Screen;
     NormalsMode normals = NormalsMode::Auto;
     Cull cull = Cull::None;
+    // Two-sided lighting ("two_sided"): a normal facing away from the eye,
+    // dot(N, eye - P) < 0, is flipped before lighting.
+    bool twoSided = false;
     glm::vec3 ambient{0.0f};
     std::vector<Light> lights;
     std::vector<SceneObject> objects;

@@ -58,6 +58,8 @@ VKSHADE_CONST(uint, kInterpolationScreen, 0u);
 VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
 VKSHADE_CONST(uint, kCullNone, 0u);
 VKSHADE_CONST(uint, kCullBack, 1u);
+VKSHADE_CONST(uint, kSpecularPhong, 0u); // max(R.V, 0)^n
+VKSHADE_CONST(uint, kSpecularBlinn, 1u); // max(N.H, 0)^n, H = normalise(L + V)
 
 // Descriptor bindings of set 0, shared by every compute pass.
 VKSHADE_CONST(uint, kBindingFrame, 0u);      // uniform FrameGpu
@@ -75,8 +77,8 @@ VKSHADE_CONST(uint, kBindingColor, 11u);     // vec4 per pixel: linear RGB
 VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup range: those that need clipping
 // The first kMaxUniformLights lights again, as a uniform array (lights.h):
 // lavapipe reads a uniform at a uniform offset once for all lanes, a storage
-// buffer lane by lane. 256 lights are 12 KiB, within the 16 KiB
-// maxUniformBufferRange every Vulkan device has; a scene with more lights
+// buffer lane by lane. 256 lights of 64 bytes are exactly the 16 KiB
+// maxUniformBufferRange every Vulkan device has (types.h asserts it); a scene with more lights
 // uses pipelines that read binding 5 instead.
 VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);

@@ -3,11 +3,16 @@
 // backends. The includer declares `frame` (FrameGpu) and `lights[]` (LightGpu),
 // or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere (lights.h).
 //
-//   I = ka*Ia + sum_i f_i * I_i * (kd * max(N.L_i, 0) + ks * max(R_i.V, 0)^n * [N.L_i > 0])
+//   I = ka*Ia + sum_i f_i * I_i * (kd * max(N.L_i, 0) + ks * S_i^n * [N.L_i > 0])
 //
 // L_i: unit vector from P to the light (or towards a directional light),
-// V: unit vector from P to the eye, R_i = 2 (N.L_i) N - L_i, f_i = 1 / (c + l d + q d^2)
-// for a point light at distance d, 1 for a directional light. 0^0 = 1.
+// V: unit vector from P to the eye. The specular base S_i is Phong's
+// max(R_i.V, 0), R_i = 2 (N.L_i) N - L_i, or Blinn's max(N.H_i, 0),
+// H_i = normalise(L_i + V) (the item's info.y). f_i = s_i / (c + l d + q d^2)
+// for a point or spot light at distance d, 1 for a directional light; the spot
+// factor s_i = (-L_i.D)^e when -L_i.D >= cos(cone) (inside the cone around
+// the unit axis D), else 0, and 1 for a point light. 0^0 = 1. With two-sided
+// lighting (frame.options.w) N is flipped first when N.V < 0.
 #ifndef VKSHADE_LIGHTING_H
 #define VKSHADE_LIGHTING_H
 
@@ -43,7 +48,9 @@ vec3 facetNormal(vec3 p0, vec3 p1, vec3 p2) {
 vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
     vec3 I = m.ka.xyz * frame.ambient.xyz;
     vec3 V = safeNormalize(frame.eye.xyz - P);
+    if (frame.options.w != 0u && dot(N, V) < 0.0) N = -N; // two-sided: turn N towards the viewer
     float n = m.ks.w;
+    bool blinn = m.info.y == kSpecularBlinn;
     for (uint i = 0; i < frame.counts.z; ++i) {
         LightGpu light = VKSHADE_LIGHT(i);
         vec3 L = light.position.xyz;
@@ -56,12 +63,16 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
             float linear = light.attenuation.y != 0.0 ? light.attenuation.y * d : 0.0;
             float quadratic = light.attenuation.z != 0.0 ? light.attenuation.z * d * d : 0.0;
             f = 1.0 / (light.attenuation.x + linear + quadratic);
+            // Spot factor; a point light's (0, 0, 0, -1) and e = 0 give exactly 1.
+            float cosAngle = -dot(L, light.spot.xyz);
+            float e = light.attenuation.w;
+            f *= cosAngle >= light.spot.w ? (e == 0.0 ? 1.0 : pow(max(cosAngle, 0.0), e)) : 0.0;
         }
         float NdotL = dot(N, L);
         if (NdotL > 0.0) {
-            vec3 R = 2.0 * NdotL * N - L;
-            float RdotV = max(dot(R, V), 0.0);
-            float specular = n == 0.0 ? 1.0 : pow(RdotV, n);
+            // Phong: R.V with R = 2 (N.L) N - L; Blinn: N.H with H = normalise(L + V).
+            float base = blinn ? dot(N, safeNormalize(L + V)) : dot(2.0 * NdotL * N - L, V);
+            float specular = n == 0.0 ? 1.0 : pow(max(base, 0.0), n);
             I += f * light.intensity.xyz * (m.kd.xyz * NdotL + m.ks.xyz * specular);
         }
     }

@@ -23,10 +23,12 @@ LightGpu lightAt(uint i) {
         l.position = lights[i].position;
         l.intensity = lights[i].intensity;
         l.attenuation = lights[i].attenuation;
+        l.spot = lights[i].spot;
     } else {
         l.position = uniformLights[i].position;
         l.intensity = uniformLights[i].intensity;
         l.attenuation = uniformLights[i].attenuation;
+        l.spot = uniformLights[i].spot;
     }
     return l;
 }

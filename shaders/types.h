@@ -21,20 +21,23 @@ struct FrameGpu {
     vec4 viewport;   // x, y: width and height in pixels; z, w: guard band in NDC (x, y)
     uvec4 size;      // x, y: width, height; z, w: tiles across and down
     uvec4 counts;    // x: vertices, y: triangles, z: lights, w: work-item capacity
-    uvec4 options;   // x: interpolation, y: cull, z: first triangle of this batch, w: unused
+    uvec4 options;   // x: interpolation, y: cull, z: first triangle of this batch, w: two-sided (0, 1)
 };
 
 struct LightGpu {
-    vec4 position;    // point: xyz, w = 1; directional: xyz = unit vector towards the light, w = 0
+    vec4 position;    // point and spot: xyz, w = 1; directional: xyz = unit vector towards the light, w = 0
     vec4 intensity;   // xyz: I_i
-    vec4 attenuation; // xyz: c, l, q
+    vec4 attenuation; // xyz: c, l, q; w: spot exponent e (0 for a point light)
+    // xyz: the spot's unit axis D, w: cos(cone_deg). A point light is the
+    // spot (0, 0, 0, -1) with e = 0: every direction is inside, s = 0^0 = 1.
+    vec4 spot;
 };
 
 struct ItemGpu {
     vec4 ka;
     vec4 kd;
     vec4 ks;   // w: shininess n
-    uvec4 info; // x: shading model
+    uvec4 info; // x: shading model, y: specular term (kSpecular*)
 };
 
 struct VertexOut {
@@ -53,7 +56,9 @@ struct Counters {
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameGpu) == 176);
-static_assert(sizeof(LightGpu) == 48);
+static_assert(sizeof(LightGpu) == 64);
+// The uniform light array must fit the 16 KiB maxUniformBufferRange every device has.
+static_assert(kMaxUniformLights * sizeof(LightGpu) <= 16384);
 static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
 static_assert(sizeof(Counters) == 48);

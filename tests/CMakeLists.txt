@@ -50,6 +50,8 @@ vkshade_gpu_test(test_backends test_backends.cpp)
 vkshade_gpu_test(test_split test_split.cpp)
 vkshade_gpu_test(test_fast_paths test_fast_paths.cpp)
 vkshade_gpu_test(test_faults test_faults.cpp)
+# Issue 13's lighting (Blinn, spot lights, two-sided) in every renderer.
+vkshade_gpu_test(test_lighting test_lighting.cpp)
 # `vkshade bench --quick --json` run by the test itself (VKSHADE_CLI), its records checked.
 vkshade_gpu_test(test_bench test_bench.cpp)
 target_link_libraries(test_bench PRIVATE nlohmann_json::nlohmann_json)

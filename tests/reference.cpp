@@ -32,27 +32,41 @@ dvec3 normalizeOrZero(dvec3 v) {
 
 // ---------------------------------------------------------------------------
 // Lighting (spec "Lighting"), per channel, at surface point p with unit normal n:
-//   I = ka Ia + sum_i f_i I_i (kd max(N.L_i, 0) + ks max(R_i.V, 0)^n [N.L_i > 0])
-// with R_i = 2 (N.L_i) N - L_i, and f_i = 1 / (c + l d + q d^2) for a point light.
+//   I = ka Ia + sum_i f_i I_i (kd max(N.L_i, 0) + ks S_i^n [N.L_i > 0])
+// with the specular base S_i = max(R_i.V, 0), R_i = 2 (N.L_i) N - L_i (Phong) or
+// S_i = max(N.H_i, 0), H_i = normalise(L_i + V) (Blinn), and f_i = s_i / (c + l d + q d^2)
+// for a point or spot light, where the spot factor s_i = (-L_i.D)^e inside the cone
+// (-L_i.D >= cos(cone)), 0 outside, and 1 for a point light. Two-sided: N = -N when N.V < 0.
+
+// The spot factor of a spot light for the unit vector l from the surface to the light.
+double spotFactor(const Light& light, dvec3 l) {
+    if (light.type != Light::Type::Spot) return 1.0;
+    double cosAngle = -glm::dot(l, glm::normalize(dvec3(light.direction)));
+    if (!(cosAngle >= std::cos(glm::radians(double(light.coneDeg))))) return 0.0; // outside the cone
+    return std::pow(std::max(cosAngle, 0.0), double(light.exponent));             // 0^0 = 1
+}
 
 dvec3 lighting(const Scene& scene, const Material& m, dvec3 p, dvec3 n) {
     dvec3 intensity = dvec3(m.ka) * dvec3(scene.ambient);
     dvec3 v = normalizeOrZero(dvec3(scene.camera.eye) - p);
+    if (scene.twoSided && glm::dot(n, v) < 0.0) n = -n; // turned towards the viewer
     for (const Light& light : scene.lights) {
         dvec3 l;
         double f = 1.0;
-        if (light.type == Light::Type::Point) {
+        if (light.type != Light::Type::Directional) {
             dvec3 toLight = dvec3(light.position) - p;
             double d = glm::length(toLight);
             l = normalizeOrZero(toLight);
-            f = 1.0 / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+            f = spotFactor(light, l) /
+                (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
         } else {
             l = normalizeOrZero(-dvec3(light.direction));
         }
         double nl = glm::dot(n, l);
         if (!(nl > 0.0)) continue; // a light behind the surface adds neither diffuse nor specular
-        dvec3 r = 2.0 * nl * n - l;
-        double specular = std::pow(std::max(glm::dot(r, v), 0.0), double(m.shininess)); // 0^0 = 1
+        double base = m.specular == Specular::Blinn ? std::max(glm::dot(n, normalizeOrZero(l + v)), 0.0)
+                                                    : std::max(glm::dot(2.0 * nl * n - l, v), 0.0);
+        double specular = std::pow(base, double(m.shininess)); // 0^0 = 1
         intensity += f * dvec3(light.intensity) * (dvec3(m.kd) * nl + dvec3(m.ks) * specular);
     }
     return intensity;

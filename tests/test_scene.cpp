@@ -110,7 +110,8 @@ TEST(Scene, Defaults) {
     expectVec(obj.transform.translate, glm::vec3(0.0f));
     expectVec(obj.transform.rotate, glm::vec3(0.0f));
     expectVec(obj.transform.scale, glm::vec3(1.0f));
-    EXPECT_FALSE(obj.material.ka || obj.material.kd || obj.material.ks || obj.material.shininess);
+    EXPECT_FALSE(obj.material.ka || obj.material.kd || obj.material.ks || obj.material.shininess ||
+                 obj.material.specular);
     EXPECT_EQ(obj.shading, Shading::Flat);
 
     Scene l = parseScene(withLight(R"({"type": "point", "position": [1, 2, 3]})").text(), kFile);
@@ -400,8 +401,8 @@ TEST(SceneErrors, Enums) {
     expectError(withExtra(R"("cull": "front")").text(), "/cull",
                 "expected one of \"none\", \"back\", got \"front\"");
     expectError(withObject(R"("shading": "toon")").text(), "/objects/0/shading", "got \"toon\"");
-    expectError(withLight(R"({"type": "spot", "position": [0, 1, 0]})").text(), "/lights/0/type",
-                "expected one of \"point\", \"directional\", got \"spot\"");
+    expectError(withLight(R"({"type": "area", "position": [0, 1, 0]})").text(), "/lights/0/type",
+                "expected one of \"point\", \"directional\", \"spot\", got \"area\"");
 }
 
 TEST(SceneErrors, Lights) {
@@ -436,6 +437,95 @@ TEST(SceneErrors, ColoursAndMaterial) {
     Doc e;
     e.objects = R"([{"mesh": ""}])";
     expectError(e.text(), "/objects/0/mesh", "must not be empty");
+}
+
+// Issue 13: "specular" in a material, "two_sided" at the top level, spot lights.
+TEST(Scene, LightingKeys) {
+    Scene s = parseScene(withObject("").text(), kFile);
+    EXPECT_FALSE(s.twoSided);
+    EXPECT_FALSE(s.objects[0].material.specular);
+    EXPECT_EQ(Material{}.specular, Specular::Phong);
+
+    Doc d = withObject(R"("material": {"specular": "blinn", "shininess": 8})");
+    d.extra = R"(, "two_sided": true)";
+    s = parseScene(d.text(), kFile);
+    EXPECT_TRUE(s.twoSided);
+    ASSERT_TRUE(s.objects[0].material.specular);
+    EXPECT_EQ(*s.objects[0].material.specular, Specular::Blinn);
+    s = parseScene(withObject(R"("material": {"specular": "phong"})").text(), kFile);
+    EXPECT_EQ(*s.objects[0].material.specular, Specular::Phong);
+    EXPECT_FALSE(parseScene(withExtra(R"("two_sided": false)").text(), kFile).twoSided);
+
+    s = parseScene(withLight(R"({"type": "spot", "position": [1, 2, 3], "direction": [0, -2, 0],
+                                 "cone_deg": 30, "exponent": 4, "intensity": [2, 2, 2],
+                                 "attenuation": [1, 0.5, 0.25]})")
+                       .text(),
+                   kFile);
+    ASSERT_EQ(s.lights.size(), 1u);
+    const Light& spot = s.lights[0];
+    EXPECT_EQ(spot.type, Light::Type::Spot);
+    expectVec(spot.position, {1, 2, 3});
+    expectVec(spot.direction, {0, -2, 0});
+    EXPECT_FLOAT_EQ(spot.coneDeg, 30.0f);
+    EXPECT_FLOAT_EQ(spot.exponent, 4.0f);
+    expectVec(spot.intensity, glm::vec3(2.0f));
+    expectVec(spot.attenuation, {1, 0.5f, 0.25f});
+
+    // Defaults: exponent 0, attenuation [1, 0, 0], intensity [1, 1, 1]; a 90-degree cone is allowed.
+    s = parseScene(
+        withLight(R"({"type": "spot", "position": [0, 1, 0], "direction": [1, 0, 0], "cone_deg": 90})")
+            .text(),
+        kFile);
+    EXPECT_FLOAT_EQ(s.lights[0].coneDeg, 90.0f);
+    EXPECT_FLOAT_EQ(s.lights[0].exponent, 0.0f);
+    expectVec(s.lights[0].attenuation, {1, 0, 0});
+    expectVec(s.lights[0].intensity, glm::vec3(1.0f));
+}
+
+TEST(SceneErrors, LightingKeys) {
+    expectError(withObject(R"("material": {"specular": "cook-torrance"})").text(),
+                "/objects/0/material/specular",
+                "expected one of \"phong\", \"blinn\", got \"cook-torrance\"");
+    expectError(withObject(R"("material": {"specular": "Blinn"})").text(), "/objects/0/material/specular",
+                "got \"Blinn\"");
+    expectError(withObject(R"("material": {"specular": 1})").text(), "/objects/0/material/specular",
+                "expected a string, got number");
+    expectError(withExtra(R"("specular": "blinn")").text(), "/specular", "unknown key \"specular\"");
+    expectError(withExtra(R"("two_sided": "yes")").text(), "/two_sided", "expected a boolean, got string");
+    expectError(withExtra(R"("two_sided": 1)").text(), "/two_sided", "expected a boolean, got number");
+    expectError(withExtra(R"("two_sided": null)").text(), "/two_sided", "expected a boolean, got null");
+
+    auto spot = [](std::string_view more) {
+        return withLight(R"({"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0])" +
+                         std::string(more) + "}")
+            .text();
+    };
+    for (const char* cone : {"0", "-5", "90.5", "120", "180", "1e-46"})
+        expectError(spot(std::string(R"(, "cone_deg": )") + cone), "/lights/0/cone_deg",
+                    std::string("must be in (0, 90] degrees, got ") + cone);
+    expectError(spot(R"(, "cone_deg": "wide")"), "/lights/0/cone_deg", "expected a number, got string");
+    expectError(spot(R"(, "cone_deg": 1e39)"), "/lights/0/cone_deg", "number out of range");
+    expectError(spot(""), "/lights/0/cone_deg", "missing required key");
+    expectError(spot(R"(, "cone_deg": 30, "exponent": -1)"), "/lights/0/exponent", "must be >= 0, got -1");
+    expectError(spot(R"(, "cone_deg": 30, "exponent": [2])"), "/lights/0/exponent",
+                "expected a number, got array");
+    expectError(spot(R"(, "cone_deg": 30, "attenuation": [0, 0, 0])"), "/lights/0/attenuation",
+                "must not be all zero");
+    expectError(spot(R"(, "cone_deg": 30, "falloff": 2)"), "/lights/0/falloff",
+                "unknown key \"falloff\" (not allowed for a spot light)");
+    expectError(withLight(R"({"type": "spot", "direction": [0, -1, 0], "cone_deg": 30})").text(),
+                "/lights/0/position", "missing required key");
+    expectError(withLight(R"({"type": "spot", "position": [0, 2, 0], "cone_deg": 30})").text(),
+                "/lights/0/direction", "missing required key");
+    expectError(
+        withLight(R"({"type": "spot", "position": [0, 2, 0], "direction": [0, 0, 0], "cone_deg": 30})")
+            .text(),
+        "/lights/0/direction", "must be non-zero");
+    // The spot's keys belong to spot lights only.
+    expectError(withLight(R"({"type": "point", "position": [0, 1, 0], "cone_deg": 30})").text(),
+                "/lights/0/cone_deg", "unknown key \"cone_deg\" (not allowed for a point light)");
+    expectError(withLight(R"({"type": "directional", "direction": [0, -1, 0], "exponent": 2})").text(),
+                "/lights/0/exponent", "unknown key \"exponent\" (not allowed for a directional light)");
 }
 
 TEST(SceneErrors, MessagesStayOnOneLine) {
@@ -475,6 +565,19 @@ TEST(SceneFile, DefaultSceneParses) {
     EXPECT_GE(s.lights.size(), 2u);
     for (const SceneObject& o : s.objects)
         EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
+}
+
+TEST(SceneFile, LightingDemoScenesParse) {
+    Scene spot = loadScene(sourceDir() / "scenes" / "spot.json");
+    ASSERT_EQ(spot.lights.size(), 1u);
+    EXPECT_EQ(spot.lights[0].type, Light::Type::Spot);
+    Scene blinn = loadScene(sourceDir() / "scenes" / "blinn.json");
+    ASSERT_EQ(blinn.objects.size(), 3u);
+    EXPECT_EQ(blinn.objects[1].material.specular, Specular::Phong);
+    EXPECT_EQ(blinn.objects[2].material.specular, Specular::Blinn);
+    for (const Scene* s : {&spot, &blinn})
+        for (const SceneObject& o : s->objects)
+            EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
 }
 
 TEST(SceneEnums, NamesRoundTrip) {
