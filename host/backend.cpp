@@ -182,6 +182,15 @@ bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights
     return recreated;
 }
 
+std::uint32_t lightingFeatures(const FrameParams& f) {
+    std::uint32_t features = f.twoSided ? gpu::kLightingTwoSided : 0u;
+    for (const Light& l : f.lights)
+        if (l.type == Light::Type::Spot) features |= gpu::kLightingSpot;
+    for (const Material& m : f.materials)
+        if (m.specular == Specular::Blinn) features |= gpu::kLightingBlinn;
+    return features;
+}
+
 void createUniformLights(vk::Buffer& lights, const vk::Context& ctx) {
     vk::createBuffer(lights, ctx, gpu::kMaxUniformLights * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                      vk::MemoryUse::Device);

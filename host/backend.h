@@ -99,6 +99,10 @@ bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights
 void createUniformLights(vk::Buffer& lights, const vk::Context& ctx);
 std::size_t uploadUniformLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights, const FrameParams& f);
 
+// The lighting features (kLighting*) the frame uses: pipelines specialized
+// for them leave out the code of the others (lights.h).
+std::uint32_t lightingFeatures(const FrameParams& f);
+
 // True when the frame has more lights than the uniform array holds (the
 // pipelines then read them from the storage buffer: lights.h).
 inline bool needsStorageLights(const FrameParams& f) { return f.lights.size() > gpu::kMaxUniformLights; }

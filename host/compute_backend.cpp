@@ -84,8 +84,9 @@ public:
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
-            // Constants 2-4 of bindings.h: any model (unused), clipping, storage lights (unused).
-            const std::uint32_t noClipping[] = {kFrameModelAny, 0, 1}, clipping[] = {kFrameModelAny, 1, 1};
+            // Constants 2-5 of bindings.h: any model (unused), clipping, storage lights and lighting (unused).
+            const std::uint32_t noClipping[] = {kFrameModelAny, 0, 1, kLightingAll},
+                                clipping[] = {kFrameModelAny, 1, 1, kLightingAll};
             vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, noClipping);
             vk::createComputeProgram(rasterClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, clipping);
             vk::createTimer(timer_, ctx, 16);
@@ -123,7 +124,7 @@ public:
         growRangeCounts();
         setLights(f);
 
-        const ModelPasses& passes = passesFor(frameModel(f));
+        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f));
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
@@ -173,6 +174,11 @@ private:
         vk::Program vertex, setup, clip, shade;
     };
 
+    // The lighting features the frame uses, or all of them (the reference).
+    std::uint32_t frameLighting(const FrameParams& f) const {
+        return split_.specializeModels ? lightingFeatures(f) : kLightingAll;
+    }
+
     // The model every draw item of the frame has, or kFrameModelAny.
     std::uint32_t frameModel(const FrameParams& f) const {
         if (!split_.specializeModels || f.shading.empty()) return kFrameModelAny;
@@ -185,10 +191,10 @@ private:
     // The lights come from the storage buffer (constant 4): on lavapipe 22.3
     // the uniform array measured no faster here (a loop index is not a
     // uniform offset to it, so each lane loads on its own either way).
-    const ModelPasses& passesFor(std::uint32_t model) {
-        ModelPasses& p = passes_[model];
-        const std::uint32_t spec[] = {model, 1, 1};       // constants 2-4 of bindings.h
-        const std::uint32_t noClipping[] = {model, 0, 1}; // the setup pass proper
+    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting) {
+        ModelPasses& p = passes_[model][lighting];
+        const std::uint32_t spec[] = {model, 1, 1, lighting};       // constants 2-5 of bindings.h
+        const std::uint32_t noClipping[] = {model, 0, 1, lighting}; // the setup pass proper
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -484,8 +490,9 @@ private:
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
-        for (ModelPasses& m : passes_)
-            for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
+        for (auto& byLighting : passes_)
+            for (ModelPasses& m : byLighting)
+                for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
         for (vk::Program* p : {&args_, &raster_, &rasterClipped_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
@@ -497,7 +504,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program args_, raster_, rasterClipped_;
-    ModelPasses passes_[kFrameModelAny + 1]; // by frame model
+    ModelPasses passes_[kFrameModelAny + 1][kLightingAll + 1]; // by frame model and lighting features
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order

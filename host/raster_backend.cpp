@@ -178,17 +178,19 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     return pass;
 }
 
-// What a draw pipeline is specialized for (draw.h's constants 0, 1 and 4) and its cull mode.
+// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4 and 5) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
     VkBool32 storageLights = VK_FALSE;
+    std::uint32_t lighting = kLightingAll; // kLighting* features
     Cull cull = Cull::None;
     std::size_t index() const {
-        return ((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 2 + (cull == Cull::Back);
+        return (((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 +
+               (cull == Cull::Back);
     }
 };
-constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 2;
+constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 8 * 2;
 
 // The draw pipeline of one key: vertex inputs as draw.h describes (flat: one
 // stream of 32-byte corners; otherwise positions at binding 0 and normals at
@@ -200,9 +202,9 @@ constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 2;
 // and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
-    const std::uint32_t constants[3] = {key.model, key.interpolation, key.storageLights};
-    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}};
-    VkSpecializationInfo spec = {3, entries, sizeof constants, constants};
+    const std::uint32_t constants[4] = {key.model, key.interpolation, key.storageLights, key.lighting};
+    const VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}};
+    VkSpecializationInfo spec = {4, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -324,9 +326,10 @@ class RasterBackend final : public BackendImpl {
             poolInfo.queueFamilyIndex = ctx.queueFamily;
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, kStages, kPushBytes);
-            // Constants 2-4 of bindings.h: every model, clipping (unused), the
-            // lights from the storage buffer (one evaluation a triangle).
-            const std::uint32_t facetSpec[] = {kFrameModelAny, 1, 1};
+            // Constants 2-5 of bindings.h: every model, clipping (unused), the
+            // lights from the storage buffer, every lighting feature (one
+            // evaluation a triangle).
+            const std::uint32_t facetSpec[] = {kFrameModelAny, 1, 1, kLightingAll};
             vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1, facetSpec);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
@@ -402,6 +405,7 @@ class RasterBackend final : public BackendImpl {
         k.interpolation = f.interpolation == Interpolation::Perspective ? kInterpolationPerspective
                                                                          : kInterpolationScreen;
         k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
+        k.lighting = lightingFeatures(f);
         k.cull = f.cull;
         return k;
     }

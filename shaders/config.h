@@ -60,6 +60,12 @@ VKSHADE_CONST(uint, kCullNone, 0u);
 VKSHADE_CONST(uint, kCullBack, 1u);
 VKSHADE_CONST(uint, kSpecularPhong, 0u); // max(R.V, 0)^n
 VKSHADE_CONST(uint, kSpecularBlinn, 1u); // max(N.H, 0)^n, H = normalise(L + V)
+// The lighting features a frame uses (specialization constant 5, lights.h):
+// pipelines leave out the code of those it does not.
+VKSHADE_CONST(uint, kLightingSpot, 1u);     // a spot light
+VKSHADE_CONST(uint, kLightingBlinn, 2u);    // a Blinn material
+VKSHADE_CONST(uint, kLightingTwoSided, 4u); // two-sided lighting
+VKSHADE_CONST(uint, kLightingAll, 7u);
 
 // Descriptor bindings of set 0, shared by every compute pass.
 VKSHADE_CONST(uint, kBindingFrame, 0u);      // uniform FrameGpu

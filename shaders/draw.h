@@ -2,8 +2,8 @@
 // part of the descriptor set (bindings in config.h), the draw's material in
 // push constants, the pipeline's specialization, and the varyings.
 //
-// One pipeline per shading model, interpolation mode and light source
-// (specialization constants 0, 1 and 4), so that a draw carries only its model's
+// One pipeline per shading model, interpolation mode, light source and
+// lighting features (specialization constants 0, 1, 4 and 5), so that a draw carries only its model's
 // code: lavapipe pays for every instruction a shader contains, run or not.
 //
 // Interpolation: `perspective` is Vulkan's default perspective-correct

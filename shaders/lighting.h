@@ -48,9 +48,10 @@ vec3 facetNormal(vec3 p0, vec3 p1, vec3 p2) {
 vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
     vec3 I = m.ka.xyz * frame.ambient.xyz;
     vec3 V = safeNormalize(frame.eye.xyz - P);
-    if (frame.options.w != 0u && dot(N, V) < 0.0) N = -N; // two-sided: turn N towards the viewer
+    // Two-sided: turn N towards the viewer.
+    if ((kLightingFeatures & kLightingTwoSided) != 0u && frame.options.w != 0u && dot(N, V) < 0.0) N = -N;
     float n = m.ks.w;
-    bool blinn = m.info.y == kSpecularBlinn;
+    bool blinn = (kLightingFeatures & kLightingBlinn) != 0u && m.info.y == kSpecularBlinn;
     for (uint i = 0; i < frame.counts.z; ++i) {
         LightGpu light = VKSHADE_LIGHT(i);
         vec3 L = light.position.xyz;
@@ -64,14 +65,17 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
             float quadratic = light.attenuation.z != 0.0 ? light.attenuation.z * d * d : 0.0;
             f = 1.0 / (light.attenuation.x + linear + quadratic);
             // Spot factor; a point light's (0, 0, 0, -1) and e = 0 give exactly 1.
-            float cosAngle = -dot(L, light.spot.xyz);
-            float e = light.attenuation.w;
-            f *= cosAngle >= light.spot.w ? (e == 0.0 ? 1.0 : pow(max(cosAngle, 0.0), e)) : 0.0;
+            if ((kLightingFeatures & kLightingSpot) != 0u) {
+                float cosAngle = -dot(L, light.spot.xyz);
+                float e = light.attenuation.w;
+                f *= cosAngle >= light.spot.w ? (e == 0.0 ? 1.0 : pow(max(cosAngle, 0.0), e)) : 0.0;
+            }
         }
         float NdotL = dot(N, L);
         if (NdotL > 0.0) {
             // Phong: R.V with R = 2 (N.L) N - L; Blinn: N.H with H = normalise(L + V).
-            float base = blinn ? dot(N, safeNormalize(L + V)) : dot(2.0 * NdotL * N - L, V);
+            float base = dot(2.0 * NdotL * N - L, V);
+            if ((kLightingFeatures & kLightingBlinn) != 0u) base = blinn ? dot(N, safeNormalize(L + V)) : base;
             float specular = n == 0.0 ? 1.0 : pow(max(base, 0.0), n);
             I += f * light.intensity.xyz * (m.kd.xyz * NdotL + m.ks.xyz * specular);
         }

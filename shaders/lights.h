@@ -10,6 +10,9 @@
 
 // Specialization constant 4: more than kMaxUniformLights lights this frame.
 layout(constant_id = 4) const bool kStorageLights = false;
+// Specialization constant 5: the lighting features (kLighting*) the frame may
+// use; lighting.h leaves out the others' code. kLightingAll is the reference.
+layout(constant_id = 5) const uint kLightingFeatures = kLightingAll;
 
 layout(set = 0, binding = kBindingLights, std430) readonly buffer Lights { LightGpu lights[]; };
 layout(set = 0, binding = kBindingUniformLights, std140) uniform UniformLights {
