@@ -233,12 +233,35 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
         EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
 }
 
+// --mesh fullscreen: one triangle whose tiles are every tile of the image.
+TEST(Bench, FullscreenIsOneTriangleOverEveryTile) {
+    TempDir dir("fullscreen");
+    const fs::path jsonFile = dir.path / "fullscreen.jsonl";
+    CliRun run = runCli("bench --mesh fullscreen --size 64x48 --shading constant --frames 1 --warmup 0 --json '" +
+                            jsonFile.string() + "'",
+                        dir.path);
+    ASSERT_EQ(run.code, 0) << run.err;
+    std::istringstream lines(readText(jsonFile));
+    std::size_t records = 0;
+    for (std::string line; std::getline(lines, line); ++records) {
+        const json r = json::parse(line);
+        SCOPED_TRACE(line);
+        EXPECT_EQ(r.value("mesh", ""), "fullscreen");
+        EXPECT_EQ(r.value("triangles", 0), 1);
+        EXPECT_EQ(r.value("pixels", 0), 64 * 48);
+        // 64x48 is 4x3 tiles of 16x16 pixels, all covered: one work item each.
+        if (r.value("backend", "") == "compute") EXPECT_EQ(r.value("work_items", 0), 12);
+    }
+    EXPECT_EQ(records, rasterAvailable() ? 2u : 1u);
+}
+
 TEST(Bench, BadArgumentsExitWithTwo) {
     TempDir dir("bad");
     for (const char* args :
          {"--triangles 3X", "--triangles 1K,0", "--size 512", "--size 0x512", "--shading shiny",
           "--backend cpu", "--mesh cube", "--frames 0", "--warmup x", "--plot out.jpg",
-          "--json /nonexistent-folder/b.jsonl", "--scene s.json --triangles 1K"}) {
+          "--json /nonexistent-folder/b.jsonl", "--scene s.json --triangles 1K",
+          "--mesh fullscreen --triangles 1K"}) {
         CliRun run = runCli(std::string("bench ") + args, dir.path);
         EXPECT_EQ(run.code, 2) << args << ": " << run.err;
         EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << args << ": " << run.err;

@@ -53,6 +53,42 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// The lighting features a frame uses (a spot light, a Blinn material,
+// two-sided lighting) specialize the passes too: the same bits as the passes
+// that carry every feature, in each model, each feature alone and all three.
+TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
+    RendererOptions o;
+    o.validation = true;
+    o.specializeModels = false;
+    Renderer reference(o);
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+        for (int features : {1, 2, 4, 7}) { // spot, blinn, two-sided, all three
+            const bool spot = features & 1, blinn = features & 2, twoSided = features & 4;
+            SCOPED_TRACE(std::string(toString(model)) + (spot ? " spot" : "") + (blinn ? " blinn" : "") +
+                         (twoSided ? " two-sided" : ""));
+            World w = world(model, true);
+            w.scene.twoSided = twoSided;
+            if (spot) {
+                Light l;
+                l.type = Light::Type::Spot;
+                l.position = {0.5f, 2.0f, 2.0f};
+                l.direction = {-0.2f, -1.0f, -1.0f};
+                l.coneDeg = 30.0f;
+                l.exponent = 4.0f;
+                w.scene.lights.push_back(l);
+            }
+            FrameParams frame = frameFromScene(w.scene, w.geometry);
+            if (blinn) frame.materials[1].specular = Specular::Blinn;
+            reference.upload(w.geometry);
+            fast.upload(w.geometry);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // 300 dim point lights, beyond the raster backend's uniform array of 256: its
 // pipelines read the lights from the storage buffer and must still agree with
 // the compute backend in every model; light 300 alone lights a corner red, so
