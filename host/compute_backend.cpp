@@ -18,6 +18,7 @@
 #include "raster.comp.h"
 #include "setup.comp.h"
 #include "shade.comp.h"
+#include "tiles.comp.h"
 #include "vertex.comp.h"
 
 namespace vkshade {
@@ -89,6 +90,11 @@ public:
                                 clipping[] = {kFrameModelAny, 1, 1, kLightingAll};
             vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, noClipping);
             vk::createComputeProgram(rasterClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, clipping);
+            vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
+            // Constants 2-6: the background half of the shade pass needs no model and no lighting.
+            const std::uint32_t background[] = {kShadingConstant, 1, 1, 0, kShadeBackgroundOnly};
+            vk::createComputeProgram(background_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+                                     background);
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -163,7 +169,7 @@ public:
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
-                                  uniformLights_.size + image_.size;
+                                  uniformLights_.size + image_.size + tileFlags_.size + tileList_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return bandCount() > 1 ? image_ : color_;
     }
@@ -173,6 +179,10 @@ private:
     struct ModelPasses {
         vk::Program vertex, setup, clip, shade;
     };
+
+    // The shade pass over covered tiles and a background pass (the fast path),
+    // or over every pixel (the reference, with the other specializations).
+    bool shadeByTiles() const { return split_.specializeModels; }
 
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
@@ -195,12 +205,15 @@ private:
         ModelPasses& p = passes_[model][lighting];
         const std::uint32_t spec[] = {model, 1, 1, lighting};       // constants 2-5 of bindings.h
         const std::uint32_t noClipping[] = {model, 0, 1, lighting}; // the setup pass proper
+        // Constant 6 of shade.comp: the covered tiles only (the background has
+        // its own pass), or every pixel for the reference passes.
+        const std::uint32_t shadeSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (!p.shade.pipeline)
-            vk::createComputeProgram(p.shade, ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, spec);
+            vk::createComputeProgram(p.shade, ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, shadeSpec);
         return p;
     }
 
@@ -271,6 +284,7 @@ private:
         // Empty visibility is all ones: depth bits 0xffffffff exceed every depth in [0, 1).
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
         vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0u);
+        vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         vk::timerMark(timer_, cmd, "clear");
@@ -355,15 +369,43 @@ private:
             }
         }
 
+        // The fast path shades the covered tiles only: the tiles the setup and
+        // raster passes flagged go to a list (tiles.comp), the indirect
+        // dispatches come from the args pass, and a pass without lighting code
+        // fills the other tiles with the background.
+        const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+        if (shadeByTiles()) {
+            const std::uint32_t bandTiles = bandTileCount(bandRows);
+            run1D(tiles_, {bandTiles, 0, 0, 0, 0}, bandTiles);
+            passBarrier(cmd);
+            PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, 0, 0, bandFirst, bandRows};
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
+            vkCmdDispatch(cmd, 1, 1, 1);
+            computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
+                           VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            push = {bandTiles, 0, maxGroupsX * kGroupSize1D, 0, kShadeBackground, bandFirst, bandRows};
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, background_.pipeline);
+            vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, backgroundArgs));
+            passBarrier(cmd); // the shade passes write other pixels of the same buffer
+            vk::timerMark(timer_, cmd, "background");
+        }
+
         // Shade once per batch: each dispatch takes the pixels its batch won.
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
             PassPush push = {batch.triangleCount, 0,        0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u,
                              bandFirst,          bandRows};
+            if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.shade.pipeline);
-            vk::dispatch2D(cmd, passes.shade, width_, bandRows);
+            if (shadeByTiles())
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
+            else
+                vk::dispatch2D(cmd, passes.shade, width_, bandRows);
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
@@ -389,6 +431,10 @@ private:
     // in bands of rows that each fit (or of maxBandRows, for tests), and each
     // band's colour is copied into one image buffer.
     std::uint32_t bandCount() const { return bandRows_ ? (height_ + bandRows_ - 1) / bandRows_ : 1; }
+    // 16x16 tiles of a band of `rows` rows (tileFlags: band-relative rows).
+    std::uint32_t bandTileCount(std::uint32_t rows) const {
+        return ((width_ + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize);
+    }
 
     void resizeFrame(int width, int height) {
         if (std::uint32_t(width) == width_ && std::uint32_t(height) == height_) return;
@@ -410,12 +456,17 @@ private:
         vk::destroyBuffer(visibility_, ctx_);
         vk::destroyBuffer(color_, ctx_);
         vk::destroyBuffer(image_, ctx_);
+        vk::destroyBuffer(tileFlags_, ctx_);
+        vk::destroyBuffer(tileList_, ctx_);
         width_ = height_ = bandRows_ = 0; // until every buffer exists
         descriptorsDirty_ = true;
         const std::size_t pixels = std::size_t(width) * rows;
         vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         if (banded) vk::createBuffer(image_, ctx_, row * height, 0, vk::MemoryUse::Device);
+        const std::size_t tiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize);
+        vk::createBuffer(tileFlags_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(tileList_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         bandRows_ = std::uint32_t(rows);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
@@ -478,6 +529,8 @@ private:
             b[kBindingColor] = &color_;
             b[kBindingClipList] = &clipList_;
             b[kBindingUniformLights] = &uniformLights_;
+            b[kBindingTileFlags] = &tileFlags_;
+            b[kBindingTileList] = &tileList_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -486,14 +539,14 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_})
+                              &color_, &clipList_, &image_, &tileFlags_, &tileList_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
         for (auto& byLighting : passes_)
             for (ModelPasses& m : byLighting)
                 for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
-        for (vk::Program* p : {&args_, &raster_, &rasterClipped_}) vk::destroyProgram(*p, ctx_);
+        for (vk::Program* p : {&args_, &raster_, &rasterClipped_, &tiles_, &background_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
         pool_ = VK_NULL_HANDLE;
@@ -503,7 +556,7 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program args_, raster_, rasterClipped_;
+    vk::Program args_, raster_, rasterClipped_, tiles_, background_;
     ModelPasses passes_[kFrameModelAny + 1][kLightingAll + 1]; // by frame model and lighting features
     vk::Timer timer_;
     GpuGeometry geometry_;
@@ -511,6 +564,7 @@ private:
     vk::Buffer frame_, counters_, rangeCounts_, lights_, visibility_, work_, color_;
     vk::Buffer clipList_;      // uint per triangle of the longest setup range
     vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
+    vk::Buffer tileFlags_, tileList_; // uint per 16x16 tile of a band: covered, and the covered tiles' list
     vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)

@@ -20,4 +20,7 @@ void main() {
     counters.rasterGroups = (items + kGroupSize1D - 1u) / kGroupSize1D;
     counters.rasterArgs = dispatchFor(items);
     counters.clipArgs = dispatchFor(counters.clipCount);
+    // Four 8x8 workgroups per covered 16x16 tile (shade.comp).
+    counters.shadeArgs = dispatchFor(counters.tileCount * 4u * kGroupSize1D);
+    counters.backgroundArgs = dispatchFor(counters.emptyTiles.x * 4u * kGroupSize1D);
 }

@@ -23,6 +23,8 @@ layout(set = 0, binding = kBindingWork, std430) buffer Work { uvec2 work[]; };
 layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counters counters; };
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
 layout(set = 0, binding = kBindingClipList, std430) buffer ClipList { uint clipList[]; };
+layout(set = 0, binding = kBindingTileFlags, std430) buffer TileFlags { uint tileFlags[]; };
+layout(set = 0, binding = kBindingTileList, std430) buffer TileList { uint tileList[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {

@@ -88,9 +88,18 @@ VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup ran
 // uses pipelines that read binding 5 instead.
 VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);
-VKSHADE_CONST(uint, kBindingCount, 14u);
-// The raster backend's set has the same numbering; it leaves 6 and 8-12
-// unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
+VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: some triangle covers a pixel
+VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices, then the others' from the end
+VKSHADE_CONST(uint, kBindingCount, 16u);
+// The raster backend's set has the same numbering; it leaves 6, 8-12, 14 and
+// 15 unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
+
+// The shade pass's modes (specialization constant 6): every pixel of the
+// band (the reference), or its two halves: the tiles no triangle covers (the
+// background alone), and the covered tiles, where the lighting code is.
+VKSHADE_CONST(uint, kShadeEveryPixel, 0u);
+VKSHADE_CONST(uint, kShadeBackgroundOnly, 1u);
+VKSHADE_CONST(uint, kShadeCoveredTiles, 2u);
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

@@ -224,6 +224,8 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
             // stale read can only cost an atomic, never skip a winning one.
             if (bits > visibilityWords[2u * index + 1u]) continue;
             atomicMin(visibility[index], (uint64_t(bits) << 32) | uint64_t(tri));
+            // The pixel's tile holds a triangle (every writer stores the same 1).
+            tileFlags[(uint(y) - push.bandFirst) / kTileSize * frame.size.z + uint(x) / kTileSize] = 1u;
         }
     }
 }

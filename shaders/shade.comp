@@ -10,6 +10,9 @@
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 
+// Specialization constant 6: which pixels this pipeline shades (kShade*).
+layout(constant_id = 6) const uint kShadeMode = kShadeEveryPixel;
+
 // The vertex values of the original triangle's corner k.
 Varying cornerValue(uint vertex, uint shading) {
     Varying v;
@@ -112,9 +115,25 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
 
 void main() {
     // Rows of the image band (push.bandFirst, push.bandRows); its buffers start at its first row.
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy) + ivec2(0, int(push.bandFirst));
-    if (pixel.x >= int(frame.size.x) || gl_GlobalInvocationID.y >= push.bandRows) return;
-    uint index = gl_GlobalInvocationID.y * frame.size.x + uint(pixel.x);
+    // Every pixel or the background: a 2D dispatch over the band. Covered
+    // tiles: four 8x8 workgroups per tile of the tile list (an indirect
+    // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
+    uvec2 local = gl_GlobalInvocationID.xy;
+    if (kShadeMode != kShadeEveryPixel) {
+        uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
+        bool covered = kShadeMode == kShadeCoveredTiles;
+        if (group >= 4u * (covered ? counters.tileCount : counters.emptyTiles.x)) return;
+        uint tile = tileList[covered ? group / 4u : push.count - 1u - group / 4u];
+        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize +
+                uvec2(group % 2u, (group / 2u) % 2u) * kGroupSize2D + gl_LocalInvocationID.xy;
+    }
+    ivec2 pixel = ivec2(local) + ivec2(0, int(push.bandFirst));
+    if (pixel.x >= int(frame.size.x) || local.y >= push.bandRows) return;
+    uint index = local.y * frame.size.x + uint(pixel.x);
+    if (kShadeMode == kShadeBackgroundOnly) { // a tile no triangle covers
+        colorOut[index] = vec4(frame.background.xyz, 1.0);
+        return;
+    }
     uint64_t key = visibility[index];
     vec3 color = frame.background.xyz;
     // One dispatch per batch: it shades the pixels its triangles won (and, for

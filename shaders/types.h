@@ -49,9 +49,12 @@ struct Counters {
     uint workCount;    // work items appended by setup (may exceed the capacity)
     uint rasterGroups; // workgroups the raster pass needs
     uint clipCount;    // triangles the setup pass left to the clip pass (clipList)
-    uint pad0;
+    uint tileCount;    // covered tiles of the band (tileList)
     uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
     uvec4 clipArgs;    // VkDispatchIndirectCommand for the clip pass
+    uvec4 shadeArgs;   // VkDispatchIndirectCommand for the shade pass over covered tiles
+    uvec4 emptyTiles;  // x: uncovered tiles of the band (from the end of tileList)
+    uvec4 backgroundArgs; // VkDispatchIndirectCommand for the background pass over them
 };
 
 #ifdef __cplusplus
@@ -61,7 +64,7 @@ static_assert(sizeof(LightGpu) == 64);
 static_assert(kMaxUniformLights * sizeof(LightGpu) <= 16384);
 static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
-static_assert(sizeof(Counters) == 48);
+static_assert(sizeof(Counters) == 96);
 } // namespace vkshade::gpu
 #endif
 
