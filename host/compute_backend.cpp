@@ -270,6 +270,24 @@ private:
         return true;
     }
 
+    // The push constants of the args pass and of the passes it dispatches:
+    // push.count is the device's x limit of workgroups, and the row stride of
+    // the indirect dispatches follows from it.
+    PassPush indirectPush(std::uint32_t base, std::uint32_t bandFirst, std::uint32_t bandRows) const {
+        const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+        return {maxGroupsX, 0, maxGroupsX * kGroupSize1D, base, 0, bandFirst, bandRows};
+    }
+
+    // The args pass (indirect dispatches from the counters), visible to the indirect reads after it.
+    void recordArgs(VkCommandBuffer cmd, const PassPush& push) {
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
+        vkCmdDispatch(cmd, 1, 1, 1);
+        computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
+                       VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    }
+
     // One band of the image (all of it unless it exceeds one storage buffer):
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
@@ -321,24 +339,14 @@ private:
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "setup");
 
-                // args: push.count is the x limit; the clip and raster passes' row stride follows from it.
-                const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
-                PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, batch.firstTriangle, 0, bandFirst, bandRows};
-                auto args = [&] {
-                    vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-                    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
-                    vkCmdDispatch(cmd, 1, 1, 1);
-                    computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                                   VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
-                                   VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-                };
                 // The triangles setup left for clipping (usually none: an empty dispatch).
-                args();
+                const PassPush push = indirectPush(batch.firstTriangle, bandFirst, bandRows);
+                recordArgs(cmd, push);
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.clip.pipeline);
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clipArgs));
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "clip");
-                args();
+                recordArgs(cmd, push);
                 vk::timerMark(timer_, cmd, "args");
 
                 // The items of unclipped triangles, then those of clipped ones (raster.comp).
@@ -378,14 +386,8 @@ private:
             const std::uint32_t bandTiles = bandTileCount(bandRows);
             run1D(tiles_, {bandTiles, 0, 0, 0, 0}, bandTiles);
             passBarrier(cmd);
-            PassPush push = {maxGroupsX, 0, maxGroupsX * kGroupSize1D, 0, 0, bandFirst, bandRows};
-            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, args_.pipeline);
-            vkCmdDispatch(cmd, 1, 1, 1);
-            computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                           VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT,
-                           VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-            push = {bandTiles, 0, maxGroupsX * kGroupSize1D, 0, kShadeBackground, bandFirst, bandRows};
+            recordArgs(cmd, indirectPush(0, bandFirst, bandRows));
+            PassPush push = {bandTiles, 0, maxGroupsX * kGroupSize1D, 0, kShadeBackground, bandFirst, bandRows};
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, background_.pipeline);
             vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, backgroundArgs));

@@ -21,11 +21,18 @@ std::size_t differingPixels(const Image& a, const Image& b) {
     return differ;
 }
 
-TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
+// A compute renderer that runs the reference passes (every model, every
+// lighting feature, every pixel shaded).
+std::unique_ptr<Renderer> referenceRenderer() {
     RendererOptions o;
     o.validation = true;
     o.specializeModels = false;
-    Renderer reference(o);
+    return std::make_unique<Renderer>(o);
+}
+
+TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
     for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
@@ -57,10 +64,8 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
 // two-sided lighting) specialize the passes too: the same bits as the passes
 // that carry every feature, in each model, each feature alone and all three.
 TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
-    RendererOptions o;
-    o.validation = true;
-    o.specializeModels = false;
-    Renderer reference(o);
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
     for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
         for (int features : {1, 2, 4, 7}) { // spot, blinn, two-sided, all three
