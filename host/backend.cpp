@@ -118,6 +118,7 @@ gpu::FrameGpu makeFrameGpu(const FrameParams& f, std::uint32_t vertexCount, std:
         glm::uvec4(f.interpolation == Interpolation::Perspective ? gpu::kInterpolationPerspective
                                                                  : gpu::kInterpolationScreen,
                    f.cull == Cull::Back ? gpu::kCullBack : gpu::kCullNone, 0, f.twoSided ? 1u : 0u);
+    g.depthRange = glm::vec4(f.camera.zNear, f.camera.zFar, 0.0f, 0.0f);
     return g;
 }
 
@@ -143,6 +144,10 @@ static_assert(std::uint32_t(Shading::Constant) == gpu::kShadingConstant);
 static_assert(std::uint32_t(Shading::Flat) == gpu::kShadingFlat);
 static_assert(std::uint32_t(Shading::Gouraud) == gpu::kShadingGouraud);
 static_assert(std::uint32_t(Shading::Phong) == gpu::kShadingPhong);
+static_assert(std::uint32_t(Shading::Normals) == gpu::kShadingNormals);
+static_assert(std::uint32_t(Shading::Depth) == gpu::kShadingDepth);
+static_assert(std::uint32_t(Shading::Triangles) == gpu::kShadingTriangles);
+static_assert(std::uint32_t(Shading::Triangles) + 1 == gpu::kShadingModels);
 
 std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f) {
     std::vector<gpu::LightGpu> lights(std::max<std::size_t>(f.lights.size(), 1));

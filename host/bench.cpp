@@ -461,7 +461,7 @@ BenchPlan planBench(const BenchArgs& a) {
     plan.models =
         parseList<Shading>("--shading", a.shading, "constant,flat,gouraud,phong", [](const std::string& s) {
             auto m = parseShading(s);
-            if (!m) throw InputError("--shading: expected constant, flat, gouraud or phong, got '" + s + "'");
+            if (!m) throw InputError(std::string("--shading: expected ") + shadingChoices() + ", got '" + s + "'");
             return *m;
         });
     plan.backends = parseList<Backend>("--backend", a.backends, "compute,raster", [](const std::string& s) {

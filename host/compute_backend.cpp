@@ -130,7 +130,7 @@ public:
         growRangeCounts();
         setLights(f);
 
-        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f));
+        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f), f.wireframe);
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
@@ -149,7 +149,7 @@ public:
             vk::timerReserve(timer_, ctx_,
                              std::uint32_t(bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size())));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
-                for (std::uint32_t band = 0; band < bands; ++band) record(cmd, passes, band);
+                for (std::uint32_t band = 0; band < bands; ++band) record(cmd, passes, band, f.wireframe);
             });
             // Per range, the most items any band needed (the list is refilled per band).
             std::vector<std::uint32_t> all(bands * ranges_.size()), counts(ranges_.size(), 0);
@@ -177,7 +177,8 @@ public:
 private:
     // The passes that carry the shading models' code, for one frame model (bindings.h).
     struct ModelPasses {
-        vk::Program vertex, setup, clip, shade;
+        vk::Program vertex, setup, clip;
+        vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
     };
 
     // The shade pass over covered tiles and a background pass (the fast path),
@@ -201,19 +202,21 @@ private:
     // The lights come from the storage buffer (constant 4): on lavapipe 22.3
     // the uniform array measured no faster here (a loop index is not a
     // uniform offset to it, so each lane loads on its own either way).
-    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting) {
+    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, bool wireframe) {
         ModelPasses& p = passes_[model][lighting];
         const std::uint32_t spec[] = {model, 1, 1, lighting};       // constants 2-5 of bindings.h
         const std::uint32_t noClipping[] = {model, 0, 1, lighting}; // the setup pass proper
         // Constant 6 of shade.comp: the covered tiles only (the background has
         // its own pass), or every pixel for the reference passes.
-        const std::uint32_t shadeSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel};
+        const std::uint32_t shadeSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel,
+                                           wireframe ? 1u : 0u};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
-        if (!p.shade.pipeline)
-            vk::createComputeProgram(p.shade, ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, shadeSpec);
+        if (!p.shade[wireframe].pipeline)
+            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+                                     shadeSpec);
         return p;
     }
 
@@ -291,7 +294,7 @@ private:
     // One band of the image (all of it unless it exceeds one storage buffer):
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
-    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band) {
+    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -403,11 +406,12 @@ private:
                              bandFirst,          bandRows};
             if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.shade.pipeline);
+            const vk::Program& shade = passes.shade[wireframe];
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade.pipeline);
             if (shadeByTiles())
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
             else
-                vk::dispatch2D(cmd, passes.shade, width_, bandRows);
+                vk::dispatch2D(cmd, shade, width_, bandRows);
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
@@ -547,7 +551,8 @@ private:
         vk::destroyTimer(timer_, ctx_);
         for (auto& byLighting : passes_)
             for (ModelPasses& m : byLighting)
-                for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade}) vk::destroyProgram(*p, ctx_);
+                for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1]})
+                    vk::destroyProgram(*p, ctx_);
         for (vk::Program* p : {&args_, &raster_, &rasterClipped_, &tiles_, &background_}) vk::destroyProgram(*p, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);

@@ -20,7 +20,7 @@ using namespace vkshade;
 
 struct RenderArgs {
     std::string scene, output, shading, size, interpolation, backend = "compute", device;
-    bool verbose = false;
+    bool verbose = false, wireframe = false;
 };
 
 int renderCommand(const RenderArgs& a) {
@@ -29,7 +29,7 @@ int renderCommand(const RenderArgs& a) {
     std::optional<Shading> shading;
     if (!a.shading.empty()) {
         shading = parseShading(a.shading);
-        if (!shading) throw InputError("--shading: expected constant, flat, gouraud or phong, got '" + a.shading + "'");
+        if (!shading) throw InputError(std::string("--shading: expected ") + shadingChoices() + ", got '" + a.shading + "'");
     }
     if (!a.interpolation.empty()) {
         auto i = parseInterpolation(a.interpolation);
@@ -37,6 +37,7 @@ int renderCommand(const RenderArgs& a) {
         scene.interpolation = *i;
     }
     if (!a.size.empty()) std::tie(scene.width, scene.height) = parseSize(a.size);
+    if (a.wireframe) scene.wireframe = true;
     auto backend = parseBackend(a.backend);
     if (!backend) throw InputError("--backend: expected compute or raster, got '" + a.backend + "'");
 
@@ -68,14 +69,16 @@ int renderCommand(const RenderArgs& a) {
 } // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"vkshade: polygon shading (constant, flat, Gouraud, Phong) in Vulkan compute shaders"};
+    CLI::App app{"vkshade: polygon shading (constant, flat, Gouraud, Phong, and debug views) in Vulkan compute shaders"};
     app.require_subcommand(1);
 
     RenderArgs r;
     CLI::App* render = app.add_subcommand("render", "Render a scene file (scene format v1, see docs/scene-format.md) to an image");
     render->add_option("scene", r.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
     render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
-    render->add_option("--shading", r.shading, "Override every object's shading: constant, flat, gouraud, phong");
+    render->add_option("--shading", r.shading, "Override every object's shading: constant, flat, gouraud, phong, "
+                                               "or a debug view: normals, depth, triangles");
+    render->add_flag("--wireframe", r.wireframe, "Draw every triangle's edges over its model (white)");
     render->add_option("--size", r.size, "Override the image size, WIDTHxHEIGHT");
     render->add_option("--interpolation", r.interpolation, "Override the interpolation: screen or perspective");
     render->add_option("--backend", r.backend, "compute (vkshade's compute pipeline, default) or raster "
@@ -106,6 +109,7 @@ int main(int argc, char** argv) {
     compare->add_option("scene", c.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
     compare->add_option("-o,--output", c.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
     compare->add_option("--shading", c.shading, "Models, left to right (default constant,flat,gouraud,phong)");
+    compare->add_flag("--wireframe", c.wireframe, "Draw every triangle's edges over each panel (white)");
     compare->add_option("--columns", c.columns, "Panels per row (default: all in one row)");
     compare->add_flag("--times", c.times, "Add each panel's GPU frame time (ms) to its label");
     compare->add_option("--size", c.size, "Override each panel's size, WIDTHxHEIGHT");

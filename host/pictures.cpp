@@ -104,8 +104,7 @@ std::vector<Shading> parseModelList(const std::string& list) {
         if (item.empty()) throw InputError("--shading: empty model in the list '" + list + "'");
         auto m = parseShading(item);
         if (!m)
-            throw InputError("--shading: unknown model '" + item +
-                             "' (expected constant, flat, gouraud or phong)");
+            throw InputError("--shading: unknown model '" + item + "' (expected " + shadingChoices() + ")");
         if (std::find(models.begin(), models.end(), *m) != models.end())
             throw InputError("--shading: '" + item + "' is given twice");
         models.push_back(*m);
@@ -278,6 +277,7 @@ int compareCommand(const CompareArgs& a, std::ostream& err) {
         columns = int(*c);
     }
     if (!a.size.empty()) std::tie(s.scene.width, s.scene.height) = parseSize(a.size);
+    if (a.wireframe) s.scene.wireframe = true;
     const Backend backend = backendOf(a.backend);
     std::error_code ec;
     if (!fs::is_regular_file(kFont, ec))

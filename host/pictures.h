@@ -32,7 +32,8 @@ struct CompareArgs {
     std::string size;                                    // WIDTHxHEIGHT of each panel
     std::string backend = "compute";
     std::string device;
-    bool times = false; // add each panel's GPU frame time to its label
+    bool times = false;     // add each panel's GPU frame time to its label
+    bool wireframe = false; // the wireframe overlay on every panel
 };
 
 struct ProfileArgs {

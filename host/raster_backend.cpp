@@ -22,6 +22,7 @@
 #include "draw.frag.h"
 #include "draw.vert.h"
 #include "facets.comp.h"
+#include "pull.vert.h"
 
 namespace vkshade {
 namespace {
@@ -42,7 +43,7 @@ constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
     t[kBindingUniformLights] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     return t;
 }();
-constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(ItemGpu));
+constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(DrawPushGpu));
 constexpr VkShaderStageFlags kStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 
@@ -178,22 +179,29 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     return pass;
 }
 
-// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4 and 5) and its cull mode.
+// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5 and 6) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
     VkBool32 storageLights = VK_FALSE;
     std::uint32_t lighting = kLightingAll; // kLighting* features
+    VkBool32 wireframe = VK_FALSE;
     Cull cull = Cull::None;
     std::size_t index() const {
-        return (((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 +
+        return ((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
+                   2 +
                (cull == Cull::Back);
     }
 };
-constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 8 * 2;
+constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 2;
+
+// draw.h's kPulled: the draw is not indexed and pull.vert fetches its corners.
+bool pulledDraw(const DrawKey& key) {
+    return (key.model == kShadingTriangles || key.wireframe) && key.model != kShadingFlat;
+}
 
 // The draw pipeline of one key: vertex inputs as draw.h describes (flat: one
-// stream of 32-byte corners; otherwise positions at binding 0 and normals at
+// stream of 32-byte corners; pulled draws none; otherwise positions at binding 0 and normals at
 // binding 1, 16 bytes a vertex, xyz read), triangle lists, depth clamp off,
 // the key's cull mode with counter-clockwise front faces (the projection
 // flips y, so a facet the viewer sees counter-clockwise has positive Vulkan
@@ -202,9 +210,9 @@ constexpr std::size_t kDrawKeys = 4 * 2 * 2 * 8 * 2;
 // and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
-    const std::uint32_t constants[4] = {key.model, key.interpolation, key.storageLights, key.lighting};
-    const VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}};
-    VkSpecializationInfo spec = {4, entries, sizeof constants, constants};
+    const std::uint32_t constants[5] = {key.model, key.interpolation, key.storageLights, key.lighting, key.wireframe};
+    const VkSpecializationMapEntry entries[5] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}, {6, 16, 4}};
+    VkSpecializationInfo spec = {5, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -221,8 +229,10 @@ VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, V
                                                    {1, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
     VkVertexInputAttributeDescription attributes[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
                                                        {1, 1, VK_FORMAT_R32G32B32_SFLOAT, 0}};
-    std::uint32_t bindingCount = 2;
-    if (key.model == kShadingFlat) { // one stream: position, then colour
+    std::uint32_t bindingCount = 2, attributeCount = 2;
+    if (pulledDraw(key)) {
+        bindingCount = attributeCount = 0;
+    } else if (key.model == kShadingFlat) { // one stream: position, then colour
         bindings[0].stride = kRasterFlatBytes / 3;
         attributes[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 16};
         bindingCount = 1;
@@ -234,7 +244,7 @@ VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, V
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertexInput.vertexBindingDescriptionCount = bindingCount;
     vertexInput.pVertexBindingDescriptions = bindings;
-    vertexInput.vertexAttributeDescriptionCount = 2;
+    vertexInput.vertexAttributeDescriptionCount = attributeCount;
     vertexInput.pVertexAttributeDescriptions = attributes;
     VkPipelineInputAssemblyStateCreateInfo assembly = {
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -332,6 +342,7 @@ class RasterBackend final : public BackendImpl {
             const std::uint32_t facetSpec[] = {kFrameModelAny, 1, 1, kLightingAll};
             vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1, facetSpec);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
+            pull_ = vk::createShaderModule(ctx, kSpv_pull_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
             renderPass_ = createRenderPass(ctx);
             vk::createTimer(timer_, ctx, 8);
@@ -406,6 +417,7 @@ class RasterBackend final : public BackendImpl {
                                                                          : kInterpolationScreen;
         k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
         k.lighting = lightingFeatures(f);
+        k.wireframe = f.wireframe ? VK_TRUE : VK_FALSE;
         k.cull = f.cull;
         return k;
     }
@@ -457,7 +469,7 @@ class RasterBackend final : public BackendImpl {
         vkCmdSetScissor(cmd, 0, 1, &scissor);
         // One draw per run, runs and batches in order: primitive order is
         // triangle order (the depth tie-break). Indexed runs draw indices
-        // 3 first .. 3 (first + count) - 1; flat runs the same vertices of the stream.
+        // 3 first .. 3 (first + count) - 1; flat and pulled runs the same vertices.
         VkPipeline bound = VK_NULL_HANDLE;
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
@@ -465,21 +477,23 @@ class RasterBackend final : public BackendImpl {
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.sets[b], 0,
                                     nullptr);
             vkCmdBindIndexBuffer(cmd, batch.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-            int vertexInput = -1; // 0: positions and normals, 1: flat stream
+            int vertexInput = -1; // 0: positions and normals, 1: flat stream, 2: none (pulled)
             for (const DrawRun& run : batch.runs) {
-                VkPipeline pipeline = pipelines_[keyFor(f, run).index()];
+                const DrawKey key = keyFor(f, run);
+                VkPipeline pipeline = pipelines_[key.index()];
                 if (pipeline != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                 bound = pipeline;
-                const int input = isFlat(f, run) ? 1 : 0;
-                if (input != vertexInput) {
+                const int input = pulledDraw(key) ? 2 : isFlat(f, run) ? 1 : 0;
+                if (input != vertexInput && input != 2) {
                     VkBuffer buffers[2] = {batch.positions.buffer, batch.normals.buffer};
                     if (input == 1) buffers[0] = flat_[b].buffer;
                     VkDeviceSize offsets[2] = {0, 0};
                     vkCmdBindVertexBuffers(cmd, 0, input == 1 ? 1 : 2, buffers, offsets);
                     vertexInput = input;
                 }
-                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof(ItemGpu), &items[run.item]);
-                if (input == 1)
+                DrawPushGpu push = {items[run.item], glm::uvec4(batch.firstTriangle, 0, 0, 0)};
+                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+                if (input != 0)
                     vkCmdDraw(cmd, 3 * run.count, 1, 3 * run.first, 0);
                 else
                     vkCmdDrawIndexed(cmd, 3 * run.count, 1, 3 * run.first, 0, 0);
@@ -507,7 +521,7 @@ class RasterBackend final : public BackendImpl {
             for (const DrawRun& run : batch.runs) {
                 DrawKey key = keyFor(f, run);
                 VkPipeline& p = pipelines_[key.index()];
-                if (!p) p = createDrawPipeline(ctx_, layout_.layout, renderPass_, vert_, frag_, key);
+                if (!p) p = createDrawPipeline(ctx_, layout_.layout, renderPass_, pulledDraw(key) ? pull_ : vert_, frag_, key);
             }
     }
 
@@ -604,9 +618,10 @@ class RasterBackend final : public BackendImpl {
         }
         if (renderPass_) vkDestroyRenderPass(ctx_.device, renderPass_, nullptr);
         if (vert_) vkDestroyShaderModule(ctx_.device, vert_, nullptr);
+        if (pull_) vkDestroyShaderModule(ctx_.device, pull_, nullptr);
         if (frag_) vkDestroyShaderModule(ctx_.device, frag_, nullptr);
         renderPass_ = VK_NULL_HANDLE;
-        vert_ = frag_ = VK_NULL_HANDLE;
+        vert_ = pull_ = frag_ = VK_NULL_HANDLE;
         vk::destroyProgram(facets_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
@@ -618,7 +633,7 @@ class RasterBackend final : public BackendImpl {
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program facets_;
-    VkShaderModule vert_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
+    VkShaderModule vert_ = VK_NULL_HANDLE, pull_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
     VkRenderPass renderPass_ = VK_NULL_HANDLE;
     VkPipeline pipelines_[kDrawKeys] = {}; // by DrawKey::index(); created on first use
     VkFramebuffer framebuffer_ = VK_NULL_HANDLE;

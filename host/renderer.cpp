@@ -24,6 +24,7 @@ FrameParams frameFromScene(const Scene& scene, const Geometry& geometry, std::op
     f.interpolation = scene.interpolation;
     f.cull = scene.cull;
     f.twoSided = scene.twoSided;
+    f.wireframe = scene.wireframe;
     f.ambient = scene.ambient;
     f.lights = scene.lights;
     for (const DrawItem& item : geometry.items) {

@@ -93,6 +93,7 @@ struct FrameParams {
     Interpolation interpolation = Interpolation::Screen;
     Cull cull = Cull::None;
     bool twoSided = false; // flip a normal facing away from the eye before lighting
+    bool wireframe = false; // draw every triangle's edges over its model (docs/scene-format.md)
     glm::vec3 ambient{0.0f};
     std::vector<Light> lights;
     std::vector<Material> materials; // one per draw item of the uploaded geometry

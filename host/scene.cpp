@@ -37,7 +37,10 @@ template <typename E> struct EnumName {
 constexpr EnumName<Shading> kShadingNames[] = {{"constant", Shading::Constant},
                                                {"flat", Shading::Flat},
                                                {"gouraud", Shading::Gouraud},
-                                               {"phong", Shading::Phong}};
+                                               {"phong", Shading::Phong},
+                                               {"normals", Shading::Normals},
+                                               {"depth", Shading::Depth},
+                                               {"triangles", Shading::Triangles}};
 constexpr EnumName<Interpolation> kInterpolationNames[] = {{"screen", Interpolation::Screen},
                                                            {"perspective", Interpolation::Perspective}};
 constexpr EnumName<NormalsMode> kNormalsNames[] = {
@@ -331,7 +334,7 @@ class SceneReader {
         expectObject(root, p);
         checkKeys(root, p,
                   {"version", "image", "camera", "shading", "interpolation", "normals", "cull", "two_sided",
-                   "ambient", "lights", "objects"});
+                   "wireframe", "ambient", "lights", "objects"});
         Scene s;
         s.file = file;
         if (const Json* v = find(root, "version")) {
@@ -346,6 +349,7 @@ class SceneReader {
         if (const Json* v = find(root, "normals")) s.normals = choice(*v, p / "normals", kNormalsNames);
         if (const Json* v = find(root, "cull")) s.cull = choice(*v, p / "cull", kCullNames);
         if (const Json* v = find(root, "two_sided")) s.twoSided = boolean(*v, p / "two_sided");
+        if (const Json* v = find(root, "wireframe")) s.wireframe = boolean(*v, p / "wireframe");
         if (const Json* v = find(root, "ambient")) s.ambient = nonNegative(*v, p / "ambient");
         if (const Json* v = find(root, "lights")) {
             if (!v->is_array()) fail(p / "lights", std::string("expected an array, got ") + typeName(*v));
@@ -571,6 +575,10 @@ const char* toString(Shading s) {
     for (const auto& n : kShadingNames)
         if (n.value == s) return n.name;
     return "unknown";
+}
+
+const char* shadingChoices() {
+    return "constant, flat, gouraud, phong, normals, depth or triangles";
 }
 
 std::optional<Shading> parseShading(std::string_view s) {

@@ -11,7 +11,9 @@
 
 namespace vkshade {
 
-enum class Shading { Constant, Flat, Gouraud, Phong };
+// The lecture's four models, then the debug views (docs/scene-format.md):
+// the interpolated normal as a colour, the depth, a colour per triangle.
+enum class Shading { Constant, Flat, Gouraud, Phong, Normals, Depth, Triangles };
 enum class Interpolation { Screen, Perspective };
 enum class NormalsMode { Auto, Average, Provided };
 enum class Cull { None, Back };
@@ -84,6 +86,8 @@ struct Scene {
     // Two-sided lighting ("two_sided"): a normal facing away from the eye,
     // dot(N, eye - P) < 0, is flipped before lighting.
     bool twoSided = false;
+    // The wireframe overlay ("wireframe"): every triangle's edges drawn over its model.
+    bool wireframe = false;
     glm::vec3 ambient{0.0f};
     std::vector<Light> lights;
     std::vector<SceneObject> objects;
@@ -105,6 +109,8 @@ glm::mat4 viewMatrix(const Camera& c);
 glm::mat4 projectionMatrix(const Camera& c, int width, int height);
 
 const char* toString(Shading s);
+// "constant, flat, gouraud, phong, normals, depth or triangles", for messages.
+const char* shadingChoices();
 std::optional<Shading> parseShading(std::string_view s);
 std::optional<Interpolation> parseInterpolation(std::string_view s);
 

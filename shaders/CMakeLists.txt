@@ -8,5 +8,6 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   facets.comp
   tiles.comp
   draw.vert
+  pull.vert
   draw.frag
 )

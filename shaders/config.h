@@ -51,9 +51,15 @@ VKSHADE_CONST(uint, kShadingConstant, 0u);
 VKSHADE_CONST(uint, kShadingFlat, 1u);
 VKSHADE_CONST(uint, kShadingGouraud, 2u);
 VKSHADE_CONST(uint, kShadingPhong, 3u);
+// The debug views (debug.h), shading models of the same pipelines: the
+// interpolated unit normal as a colour, the depth, a colour per triangle.
+VKSHADE_CONST(uint, kShadingNormals, 4u);
+VKSHADE_CONST(uint, kShadingDepth, 5u);
+VKSHADE_CONST(uint, kShadingTriangles, 6u);
+VKSHADE_CONST(uint, kShadingModels, 7u);
 // The compute passes' specialization constant 2 (bindings.h): the one model of
 // every draw item this frame, or any model (each item's own, read per item).
-VKSHADE_CONST(uint, kFrameModelAny, 4u);
+VKSHADE_CONST(uint, kFrameModelAny, 7u);
 VKSHADE_CONST(uint, kInterpolationScreen, 0u);
 VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
 VKSHADE_CONST(uint, kCullNone, 0u);

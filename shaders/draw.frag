@@ -3,29 +3,51 @@
 // Fragment stage of the raster backend: the constant colour comes with the
 // draw, the flat colour and the Gouraud intensity arrive as varyings, and
 // Phong evaluates the lighting model with N = normalise(interpolated normal)
-// at the interpolated position. Screen mode divides out w (see draw.h).
+// at the interpolated position. Screen mode divides out w (see draw.h). The
+// debug views (debug.h): the normal as Phong's, the depth the depth test
+// compares, the triangle of a pulled draw; the wireframe reads its
+// triangle's three vertices.
 #include "draw.h"
+#include "debug.h"
 #include "lighting.h"
 
 layout(location = 0) in vec4 inA;
 layout(location = 1) in vec3 inB;
 layout(location = 2) flat in vec3 inFlat;
+layout(location = 3) flat in uint inTriangle;
 
 layout(location = 0) out vec4 outColor;
+
+vec4 clipPosition(uint vertex) {
+    return frame.viewProj * vec4(positions[vertex].xyz, 1.0);
+}
 
 void main() {
     vec3 color;
     if (kModel == kShadingConstant) {
-        color = item.kd.xyz;
+        color = draw.item.kd.xyz;
     } else if (kModel == kShadingFlat) {
         color = inFlat;
+    } else if (kModel == kShadingDepth) {
+        color = depthColor(gl_FragCoord.z);
+    } else if (kModel == kShadingTriangles) {
+        color = triangleColor(draw.triangle.x + inTriangle);
     } else {
         vec3 a = inA.xyz, b = inB;
         if (screenMode()) {
             a /= inA.w;
             b /= inA.w;
         }
-        color = kModel == kShadingGouraud ? a : lightingModel(b, safeNormalize(a), item);
+        if (kModel == kShadingGouraud)
+            color = a;
+        else if (kModel == kShadingPhong)
+            color = lightingModel(b, safeNormalize(a), draw.item);
+        else
+            color = normalColor(safeNormalize(a));
+    }
+    if (kWireframe) {
+        uvec4 t = triangles[inTriangle];
+        color = wireframeOverlay(color, clipPosition(t.x), clipPosition(t.y), clipPosition(t.z), gl_FragCoord.xy);
     }
     outColor = vec4(color, 1.0);
 }

@@ -2,9 +2,10 @@
 // part of the descriptor set (bindings in config.h), the draw's material in
 // push constants, the pipeline's specialization, and the varyings.
 //
-// One pipeline per shading model, interpolation mode, light source and
-// lighting features (specialization constants 0, 1, 4 and 5), so that a draw carries only its model's
-// code: lavapipe pays for every instruction a shader contains, run or not.
+// One pipeline per shading model, interpolation mode, light source, lighting
+// features and wireframe (specialization constants 0, 1, 4, 5 and 6), so that
+// a draw carries only its model's code: lavapipe pays for every instruction a
+// shader contains, run or not.
 //
 // Interpolation: `perspective` is Vulkan's default perspective-correct
 // interpolation of V. `screen` (linear in window coordinates) does not use
@@ -22,11 +23,22 @@
 
 layout(constant_id = 0) const uint kModel = kShadingPhong;              // kShading*
 layout(constant_id = 1) const uint kInterpolation = kInterpolationScreen; // kInterpolation*
+// Constant 6: the wireframe overlay (debug.h) over the model.
+layout(constant_id = 6) const bool kWireframe = false;
+// The triangles view and the wireframe need each fragment's triangle, which
+// the shared vertices of an indexed draw cannot carry: those draws are not
+// indexed, and pull.vert fetches each corner's vertex through the triangle
+// list (flat draws are not indexed anyway). The host's pulledDraw() agrees.
+const bool kPulled = (kModel == kShadingTriangles || kWireframe) && kModel != kShadingFlat;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
 #include "lights.h" // specialization constant 4
-// The draw item's material and model (ItemGpu), one push per draw.
-layout(push_constant) uniform DrawPush { ItemGpu item; };
+// The draw item's material and model, and the batch's first triangle (DrawPushGpu), one push per draw.
+layout(push_constant) uniform DrawPush { DrawPushGpu draw; };
+// The batch's vertices and triangles, read by pulled draws and the wireframe.
+layout(set = 0, binding = kBindingPositions, std430) readonly buffer Positions { vec4 positions[]; };
+layout(set = 0, binding = kBindingNormals, std430) readonly buffer Normals { vec4 normals[]; };
+layout(set = 0, binding = kBindingTriangles, std430) readonly buffer Triangles { uvec4 triangles[]; };
 
 // Vertex inputs. Indexed draws (constant, Gouraud, Phong): location 0 the
 // world position, location 1 the world normal. Flat draws are not indexed:
@@ -37,6 +49,8 @@ layout(push_constant) uniform DrawPush { ItemGpu item; };
 // (perspective) or xyz times w and w = clip w (screen). Location 1: xyz the
 // Phong position, times w in screen mode. Location 2 (flat): the facet's colour,
 // taken from the provoking (first) vertex, which the stream gives all three corners.
+// Location 3 (flat, in pulled and flat draws): the triangle's index in the batch.
+// The normals view carries the normal like Phong.
 
 bool screenMode() { return kInterpolation == kInterpolationScreen; }
 

@@ -4,7 +4,10 @@
 // winning triangle; constant and flat colours are looked up, Gouraud
 // intensities and Phong normals/positions are interpolated along the two
 // polygon edges the scanline crosses (I4, I5) and then along the scanline (Ip).
+// The debug views take the same paths (debug.h): the normal as Phong's, the
+// depth and the triangle from the visibility key.
 #include "bindings.h"
+#include "debug.h"
 #include "lighting.h"
 #include "interpolation.h"
 
@@ -12,6 +15,8 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 
 // Specialization constant 6: which pixels this pipeline shades (kShade*).
 layout(constant_id = 6) const uint kShadeMode = kShadeEveryPixel;
+// Specialization constant 7: the wireframe overlay (debug.h) over every model.
+layout(constant_id = 7) const bool kWireframe = false;
 
 // The vertex values of the original triangle's corner k.
 Varying cornerValue(uint vertex, uint shading) {
@@ -148,14 +153,27 @@ void main() {
             color = m.kd.xyz;
         } else if (shading == kShadingFlat) {
             color = faceColor[t].xyz;
+        } else if (shading == kShadingDepth) {
+            color = depthColor(uintBitsToFloat(uint(key >> 32)));
+        } else if (shading == kShadingTriangles) {
+            color = triangleColor(uint(key & 0xffffffffUL));
         }
         // Interpolation and per-pixel lighting as a loop that runs once or not
         // at all: lavapipe skips a loop no lane enters, not an untaken branch.
-        uint interpolated = shading == kShadingGouraud || shading == kShadingPhong ? 1u : 0u;
+        uint interpolated =
+            shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ? 1u : 0u;
         for (uint once = 0u; once < interpolated; ++once) {
             Varying v = interpolatePixel(tri, shading, pixel);
-            color = shading == kShadingGouraud ? v.a : lightingModel(v.b, safeNormalize(v.a), m);
+            if (shading == kShadingGouraud)
+                color = v.a;
+            else if (shading == kShadingPhong)
+                color = lightingModel(v.b, safeNormalize(v.a), m);
+            else
+                color = normalColor(safeNormalize(v.a));
         }
+        if (kWireframe)
+            color = wireframeOverlay(color, vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip,
+                                     vec2(pixel) + 0.5);
     }
     colorOut[index] = vec4(color, 1.0);
 }

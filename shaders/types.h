@@ -22,6 +22,7 @@ struct FrameGpu {
     uvec4 size;      // x, y: width, height; z, w: tiles across and down
     uvec4 counts;    // x: vertices, y: triangles, z: lights, w: work-item capacity
     uvec4 options;   // x: interpolation, y: cull, z: first triangle of this batch, w: two-sided (0, 1)
+    vec4 depthRange; // x, y: the camera's near and far distances (the depth view, debug.h)
 };
 
 struct LightGpu {
@@ -38,6 +39,12 @@ struct ItemGpu {
     vec4 kd;
     vec4 ks;   // w: shininess n
     uvec4 info; // x: shading model, y: specular term (kSpecular*)
+};
+
+// The raster backend's push constants of one draw (draw.h).
+struct DrawPushGpu {
+    ItemGpu item;
+    uvec4 triangle; // x: global index of the batch's triangle 0 (the triangles view)
 };
 
 struct VertexOut {
@@ -58,12 +65,13 @@ struct Counters {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(FrameGpu) == 176);
+static_assert(sizeof(FrameGpu) == 192);
 static_assert(sizeof(LightGpu) == 64);
 // The uniform light array must fit the 16 KiB maxUniformBufferRange every device has.
 static_assert(kMaxUniformLights * sizeof(LightGpu) <= 16384);
 static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
+static_assert(sizeof(DrawPushGpu) == 80);
 static_assert(sizeof(Counters) == 96);
 } // namespace vkshade::gpu
 #endif

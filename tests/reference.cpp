@@ -286,7 +286,51 @@ dvec3 phongFragment(const Scene& scene, const Triangle& tri, dvec3 b) {
     return lighting(scene, tri.item->material, p, n);
 }
 
-dvec3 fragment(const Scene& scene, const Triangle& tri, const Barycentrics& bary) {
+// ---------------------------------------------------------------------------
+// The debug views and the wireframe (spec "Debug views").
+
+// normals: the interpolated unit normal N = normalise(sum b_i N_i) as 0.5 N + 0.5.
+dvec3 normalsFragment(const Triangle& tri, dvec3 b) {
+    return 0.5 * normalizeOrZero(b[0] * tri.normal[0] + b[1] * tri.normal[1] + b[2] * tri.normal[2]) + 0.5;
+}
+
+// depth: the window depth z as the view distance d = n f / (f - z (f - n)), on a log
+// scale from 1 at the near plane to 0 at the far plane.
+dvec3 depthFragment(const Scene& scene, double z) {
+    const double n = scene.camera.zNear, f = scene.camera.zFar;
+    const double d = n * f / (f - z * (f - n));
+    return dvec3(std::clamp(1.0 - std::log(d / n) / std::log(f / n), 0.0, 1.0));
+}
+
+// triangles: three bytes of the lowbias32 hash of the triangle's index, each in [0.25, 1].
+dvec3 trianglesFragment(std::uint32_t index) {
+    std::uint32_t h = index;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return 0.25 + 0.75 * dvec3(h & 255u, (h >> 8) & 255u, (h >> 16) & 255u) / 255.0;
+}
+
+// The wireframe: the pixel centre's distance in pixels to the nearest of the lines through
+// the projected edges (the projective line cross(c_i, c_j) of the clip-space (x, y, w),
+// so that vertices behind the eye need no division); white with weight max(1 - d, 0).
+dvec3 wireframeOverlay(const Triangle& tri, dvec3 color, int x, int y, int width, int height) {
+    double d = HUGE_VAL;
+    for (int i = 0; i < 3; ++i) {
+        const dvec4 a = tri.clip[i], b = tri.clip[(i + 1) % 3];
+        dvec3 l = glm::cross(dvec3(a.x, a.y, a.w), dvec3(b.x, b.y, b.w));
+        // In window coordinates (u, v): X = 2 u / width - 1, Y = 2 v / height - 1.
+        dvec3 line(2.0 * l.x / width, 2.0 * l.y / height, l.z - l.x - l.y);
+        double g = std::hypot(line.x, line.y);
+        if (g > 0.0) d = std::min(d, std::abs(glm::dot(line, dvec3(x + 0.5, y + 0.5, 1.0))) / g);
+    }
+    double weight = std::clamp(1.0 - d, 0.0, 1.0);
+    return color + (dvec3(1.0) - color) * weight;
+}
+
+dvec3 fragment(const Scene& scene, const Triangle& tri, const Barycentrics& bary, double z, std::uint32_t index) {
     dvec3 b = scene.interpolation == Interpolation::Screen ? bary.screen : bary.perspective;
     switch (tri.item->shading) {
     case Shading::Constant:
@@ -297,6 +341,12 @@ dvec3 fragment(const Scene& scene, const Triangle& tri, const Barycentrics& bary
         return gouraudFragment(scene, tri, b);
     case Shading::Phong:
         return phongFragment(scene, tri, b);
+    case Shading::Normals:
+        return normalsFragment(tri, b);
+    case Shading::Depth:
+        return depthFragment(scene, z);
+    case Shading::Triangles:
+        return trianglesFragment(index);
     }
     return dvec3(0.0);
 }
@@ -312,8 +362,8 @@ Image renderReference(const Scene& scene, const Geometry& geometry) {
     const dmat4 viewProjection =
         dmat4(projectionMatrix(scene.camera, width, height)) * dmat4(viewMatrix(scene.camera));
 
-    for (const glm::uvec4& t : geometry.triangles) {
-        Triangle tri = setupTriangle(geometry, t, viewProjection);
+    for (std::size_t index = 0; index < geometry.triangles.size(); ++index) {
+        Triangle tri = setupTriangle(geometry, geometry.triangles[index], viewProjection);
         for (Pixel px : coveredPixels(tri, clipTriangle(tri), width, height, scene.cull)) {
             // The pixel centre in NDC, where the original triangle's barycentrics are taken.
             double ndcX = 2.0 * (px.x + 0.5) / width - 1.0;
@@ -323,7 +373,9 @@ Image renderReference(const Scene& scene, const Geometry& geometry) {
             double& stored = depth[std::size_t(px.y) * width + px.x];
             if (!(z < stored)) continue; // smaller wins; on a tie the earlier triangle stays
             stored = z;
-            image.at(px.x, px.y) = glm::vec4(glm::vec3(fragment(scene, tri, b)), 1.0f);
+            dvec3 color = fragment(scene, tri, b, z, std::uint32_t(index));
+            if (scene.wireframe) color = wireframeOverlay(tri, color, px.x, px.y, width, height);
+            image.at(px.x, px.y) = glm::vec4(glm::vec3(color), 1.0f);
         }
     }
     return image;

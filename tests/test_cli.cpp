@@ -51,8 +51,40 @@ TEST(Cli, HelpTellsTheCommands) {
     EXPECT_NE(r.out.find("render"), std::string::npos);
     CliRun rr = vkshade("render --help");
     EXPECT_EQ(rr.code, 0);
-    for (const char* option : {"--shading", "--size", "--interpolation", "--backend", "--device", "--verbose"})
+    for (const char* option : {"--shading", "--size", "--interpolation", "--backend", "--device", "--verbose",
+                               "--wireframe", "normals, depth, triangles"})
         EXPECT_NE(rr.out.find(option), std::string::npos) << option;
+}
+
+// The debug views and the wireframe from the command line: each view is a
+// different picture, and --wireframe is the scene key.
+std::string litTriangleScene(const std::string& extra = "") {
+    return R"({ "image": { "width": 64, "height": 48 }, "camera": { "eye": [0, 0, 3], "target": [0, 0, 0] },
+                "lights": [ { "type": "point", "position": [1, 2, 4] } ],)" +
+           extra + R"( "objects": [ { "mesh": ")" + source("tests/data/triangle.obj").string() +
+           R"(", "transform": { "scale": 0.08 } } ] })";
+}
+
+TEST(Cli, DebugViewsAndWireframe) {
+    const std::string scene = writeScene("views.json", litTriangleScene()).string();
+    std::string images[5];
+    const char* args[5] = {"--shading normals", "--shading depth", "--shading triangles", "--wireframe",
+                           "--shading phong"};
+    for (int i = 0; i < 5; ++i) {
+        fs::path out = tempDir() / ("view" + std::to_string(i) + ".png");
+        fs::remove(out);
+        CliRun r = vkshade("render '" + scene + "' -o '" + out.string() + "' " + args[i]);
+        ASSERT_EQ(r.code, 0) << args[i] << ": " << r.err;
+        images[i] = slurp(out);
+    }
+    for (int i = 0; i < 5; ++i)
+        for (int j = i + 1; j < 5; ++j) EXPECT_NE(images[i], images[j]) << args[i] << " and " << args[j];
+    fs::path keyed = tempDir() / "keyed.png";
+    ASSERT_EQ(vkshade("render '" + writeScene("wired.json", litTriangleScene(R"("wireframe": true,)")).string() +
+                      "' -o '" + keyed.string() + "'")
+                  .code,
+              0);
+    EXPECT_EQ(slurp(keyed), images[3]);
 }
 
 TEST(Cli, RendersAPngOfTheRequestedSize) {
@@ -114,6 +146,9 @@ INSTANTIATE_TEST_SUITE_P(
                                "", "nowhere.obj"},
                       BadInput{"bad_size", triangleScene(), "--size 0x10", "--size"},
                       BadInput{"bad_shading", triangleScene(), "--shading glossy", "glossy"},
+                      BadInput{"bad_shading_names_the_views", triangleScene(), "--shading normal",
+                               "normals, depth or triangles"},
+                      BadInput{"bad_wireframe", triangleScene(R"("wireframe": "yes",)"), "", "/wireframe"},
                       BadInput{"bad_format", triangleScene(), "", "xyz", ".xyz"},
                       BadInput{"huge_image", triangleScene(), "--size 60000x60000", "limit"}),
     [](const auto& info) { return std::string(info.param.name); });

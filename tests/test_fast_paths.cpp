@@ -34,22 +34,29 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
-    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+    // The four models and the debug views, each also with the wireframe overlay (in screen mode).
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong,
+                          Shading::Normals, Shading::Depth, Shading::Triangles})
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
-            for (bool nearCut : {false, true}) {
-                SCOPED_TRACE(std::string(toString(model)) + (nearCut ? " near cut" : " outside") +
-                             (interpolation == Interpolation::Screen ? " screen" : " perspective"));
-                World w = world(model, nearCut);
-                w.scene.interpolation = interpolation;
-                const FrameParams frame = frameFromScene(w.scene, w.geometry);
-                reference.upload(w.geometry);
-                fast.upload(w.geometry);
-                Image expected = reference.render(frame), image = fast.render(frame);
-                ASSERT_EQ(image.pixels.size(), expected.pixels.size());
-                EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-                EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
-                    << "not a valuable test: the image is mostly background";
-            }
+            for (bool wireframe : {false, true})
+                for (bool nearCut : {false, true}) {
+                    if (wireframe && interpolation == Interpolation::Perspective) continue;
+                    SCOPED_TRACE(std::string(toString(model)) + (nearCut ? " near cut" : " outside") +
+                                 (interpolation == Interpolation::Screen ? " screen" : " perspective") +
+                                 (wireframe ? " wireframe" : ""));
+                    World w = world(model, nearCut);
+                    w.scene.interpolation = interpolation;
+                    w.scene.wireframe = wireframe;
+                    const FrameParams frame = frameFromScene(w.scene, w.geometry);
+                    reference.upload(w.geometry);
+                    fast.upload(w.geometry);
+                    Image expected = reference.render(frame), image = fast.render(frame);
+                    ASSERT_EQ(image.pixels.size(), expected.pixels.size());
+                    EXPECT_EQ(differingPixels(image, expected), 0u)
+                        << "pixels that differ from the reference passes";
+                    EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
+                        << "not a valuable test: the image is mostly background";
+                }
     // A frame of mixed models runs the reference passes in both renderers.
     World w = threeObjects(Shading::Phong, false, 3000, 2000, {Shading::Gouraud, Shading::Flat});
     reference.upload(w.geometry);

@@ -180,38 +180,44 @@ std::string quoted(const fs::path& p) {
     return "'" + p.string() + "'";
 }
 
+// Also with the debug views and the wireframe overlay: each panel is what
+// `render --shading MODEL [--wireframe]` gives.
 TEST(Cli, CompareWritesTheGridOfRenders) {
-    const fs::path out = tempDir() / "grid.png";
-    fs::remove(out);
-    const fs::path scene = sourceDir() / "scenes/highlight.json";
-    CliRun r = vkshade("compare " + quoted(scene) + " -o " + quoted(out) +
-                       " --size 160x120 --shading phong,gouraud --columns 1 --times");
-    ASSERT_EQ(r.code, 0) << r.err;
+    for (bool wireframe : {false, true}) {
+        SCOPED_TRACE(wireframe ? "wireframe" : "plain");
+        const fs::path out = tempDir() / "grid.png";
+        fs::remove(out);
+        const fs::path scene = sourceDir() / "scenes/highlight.json";
+        const Shading models[] = {Shading::Phong, wireframe ? Shading::Triangles : Shading::Gouraud};
+        CliRun r = vkshade("compare " + quoted(scene) + " -o " + quoted(out) + " --size 160x120 --shading phong," +
+                           toString(models[1]) + " --columns 1 --times" + (wireframe ? " --wireframe" : ""));
+        ASSERT_EQ(r.code, 0) << r.err;
 
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(out.string());
-    ASSERT_TRUE(in) << OIIO::geterror();
-    const OIIO::ImageSpec spec = in->spec();
-    const GridLayout g = gridLayout(2, 1, kWidth, kHeight);
-    ASSERT_EQ(spec.width, g.width());
-    ASSERT_EQ(spec.height, g.height());
-    ASSERT_EQ(spec.nchannels, 3);
-    std::vector<std::uint8_t> bytes(std::size_t(spec.width) * spec.height * 3);
-    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, bytes.data()));
+        std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(out.string());
+        ASSERT_TRUE(in) << OIIO::geterror();
+        const OIIO::ImageSpec spec = in->spec();
+        const GridLayout g = gridLayout(2, 1, kWidth, kHeight);
+        ASSERT_EQ(spec.width, g.width());
+        ASSERT_EQ(spec.height, g.height());
+        ASSERT_EQ(spec.nchannels, 3);
+        std::vector<std::uint8_t> bytes(std::size_t(spec.width) * spec.height * 3);
+        ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, bytes.data()));
 
-    // Each panel is the 8-bit encoding `render` writes of the Renderer's image.
-    Scene s = loadScene(scene);
-    s.width = kWidth;
-    s.height = kHeight;
-    const Geometry geometry = loadGeometry(s);
-    const Shading models[] = {Shading::Phong, Shading::Gouraud};
-    for (int i = 0; i < 2; ++i) {
-        const std::vector<std::uint8_t> expected = toSrgb8(renderModel(s, geometry, models[i]));
-        const glm::ivec2 o = g.panelOrigin(i);
-        for (int y = 0; y < kHeight; ++y)
-            ASSERT_EQ(std::memcmp(&bytes[(std::size_t(o.y + y) * spec.width + o.x) * 3],
-                                  &expected[std::size_t(y) * kWidth * 3], std::size_t(kWidth) * 3),
-                      0)
-                << toString(models[i]) << " panel, row " << y;
+        // Each panel is the 8-bit encoding `render` writes of the Renderer's image.
+        Scene s = loadScene(scene);
+        s.width = kWidth;
+        s.height = kHeight;
+        s.wireframe = wireframe;
+        const Geometry geometry = loadGeometry(s);
+        for (int i = 0; i < 2; ++i) {
+            const std::vector<std::uint8_t> expected = toSrgb8(renderModel(s, geometry, models[i]));
+            const glm::ivec2 o = g.panelOrigin(i);
+            for (int y = 0; y < kHeight; ++y)
+                ASSERT_EQ(std::memcmp(&bytes[(std::size_t(o.y + y) * spec.width + o.x) * 3],
+                                      &expected[std::size_t(y) * kWidth * 3], std::size_t(kWidth) * 3),
+                          0)
+                    << toString(models[i]) << " panel, row " << y;
+        }
     }
 }
 

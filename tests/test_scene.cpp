@@ -392,7 +392,7 @@ TEST(SceneErrors, CameraMatricesStayFinite) {
 
 TEST(SceneErrors, Enums) {
     expectError(withExtra(R"("shading": "blinn")").text(), "/shading",
-                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", got \"blinn\"");
+                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"normals\", \"depth\", \"triangles\", got \"blinn\"");
     expectError(withExtra(R"("shading": "Phong")").text(), "/shading", "got \"Phong\"");
     expectError(withExtra(R"("interpolation": "linear")").text(), "/interpolation",
                 "expected one of \"screen\", \"perspective\", got \"linear\"");
@@ -580,8 +580,26 @@ TEST(SceneFile, LightingDemoScenesParse) {
             EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
 }
 
+// Issue 12: the debug views are shading models; "wireframe" is a top-level boolean.
+TEST(Scene, DebugViewKeys) {
+    Doc d = withObject(R"("shading": "triangles")");
+    d.extra = R"(, "shading": "normals", "wireframe": true)";
+    Scene s = parseScene(d.text(), kFile);
+    EXPECT_EQ(s.shading, Shading::Normals);
+    EXPECT_EQ(s.objects[0].shading, Shading::Triangles);
+    EXPECT_TRUE(s.wireframe);
+    EXPECT_FALSE(parseScene(withObject("").text(), kFile).wireframe);
+    EXPECT_EQ(parseScene(withExtra(R"("shading": "depth")").text(), kFile).shading, Shading::Depth);
+    expectError(withExtra(R"("wireframe": 1)").text(), "/wireframe", "expected a boolean, got number");
+    expectError(withExtra(R"("wireframe": "on")").text(), "/wireframe", "expected a boolean, got string");
+    expectError(withExtra(R"("shading": "normal")").text(), "/shading",
+                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"normals\", \"depth\", "
+                "\"triangles\", got \"normal\"");
+}
+
 TEST(SceneEnums, NamesRoundTrip) {
-    for (Shading s : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+    for (Shading s : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Normals,
+                      Shading::Depth, Shading::Triangles})
         EXPECT_EQ(parseShading(toString(s)), s);
     EXPECT_EQ(parseShading("phong"), Shading::Phong);
     EXPECT_FALSE(parseShading("PHONG"));
