@@ -8,6 +8,7 @@
 #include "batches.h"
 #include "check.h"
 #include "error.h"
+#include "fastphong.comp.h"
 
 namespace vkshade {
 
@@ -147,7 +148,8 @@ static_assert(std::uint32_t(Shading::Phong) == gpu::kShadingPhong);
 static_assert(std::uint32_t(Shading::Normals) == gpu::kShadingNormals);
 static_assert(std::uint32_t(Shading::Depth) == gpu::kShadingDepth);
 static_assert(std::uint32_t(Shading::Triangles) == gpu::kShadingTriangles);
-static_assert(std::uint32_t(Shading::Triangles) + 1 == gpu::kShadingModels);
+static_assert(std::uint32_t(Shading::PhongFast) == gpu::kShadingPhongFast);
+static_assert(std::uint32_t(Shading::PhongFast) + 1 == gpu::kShadingModels);
 
 std::vector<gpu::LightGpu> makeLightsGpu(const FrameParams& f) {
     std::vector<gpu::LightGpu> lights(std::max<std::size_t>(f.lights.size(), 1));
@@ -206,6 +208,69 @@ std::size_t uploadUniformLights(const vk::Context& ctx, VkCommandPool pool, vk::
     data.resize(std::min<std::size_t>(data.size(), gpu::kMaxUniformLights));
     vk::uploadBuffer(ctx, pool, lights, data.data(), data.size() * sizeof(gpu::LightGpu));
     return data.size() * sizeof(gpu::LightGpu);
+}
+
+bool usesFastPhong(const FrameParams& f) {
+    return std::find(f.shading.begin(), f.shading.end(), Shading::PhongFast) != f.shading.end();
+}
+
+void createFastPhong(FastPhongPass& p, const vk::Context& ctx, const vk::PipelineLayout& layout) {
+    // Constants 2-5 of bindings.h: any model, clipping (unused), the storage lights, every feature.
+    const std::uint32_t spec[] = {gpu::kFrameModelAny, 1, 1, gpu::kLightingAll};
+    vk::createComputeProgram(p.program, ctx, layout, kSpv_fastphong_comp, gpu::kGroupSize1D, 1, spec);
+    sizeFastPhong(p, ctx, 0);
+}
+
+void destroyFastPhong(FastPhongPass& p, const vk::Context& ctx) {
+    vk::destroyProgram(p.program, ctx);
+    vk::destroyBuffer(p.buffer, ctx);
+}
+
+bool sizeFastPhong(FastPhongPass& p, const vk::Context& ctx, std::uint32_t triangleCount) {
+    const VkDeviceSize bytes = sizeof(gpu::FastPhongCounts) + 4 * ((VkDeviceSize(triangleCount) + 31) / 32 + 1);
+    if (p.buffer.buffer && p.buffer.size >= bytes) return false;
+    vk::destroyBuffer(p.buffer, ctx);
+    vk::createBuffer(p.buffer, ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                     vk::MemoryUse::Device);
+    return true;
+}
+
+void recordFastPhong(VkCommandBuffer cmd, const vk::Context& ctx, const FastPhongPass& p,
+                     const vk::PipelineLayout& layout, const GpuGeometry& g, VkShaderStageFlags pushStages,
+                     VkPipelineStageFlags dstStages) {
+    VkMemoryBarrier b = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    // The previous frame's reads are done before the clear.
+    b.srcAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, dstStages | VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &b, 0,
+                         nullptr, 0, nullptr);
+    vkCmdFillBuffer(cmd, p.buffer.buffer, 0, VK_WHOLE_SIZE, 0u);
+    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &b, 0,
+                         nullptr, 0, nullptr);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.program.pipeline);
+    for (std::uint32_t i = 0; i < g.batches.size(); ++i) {
+        const GpuBatch& batch = g.batches[i];
+        if (batch.triangleCount == 0) continue;
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.layout, 0, 1, &layout.sets[i], 0,
+                                nullptr);
+        vk::Groups1D groups = vk::groups1D(ctx, p.program, batch.triangleCount);
+        PassPush push = {batch.triangleCount, 0, groups.stride, batch.firstTriangle, 0};
+        vkCmdPushConstants(cmd, layout.layout, pushStages, 0, sizeof push, &push);
+        vk::dispatch1D(cmd, groups);
+    }
+    b.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, dstStages | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
+                         &b, 0, nullptr, 0, nullptr);
+}
+
+void readFastPhong(const vk::Context& ctx, VkCommandPool pool, const FastPhongPass& p, FrameStats& stats) {
+    gpu::FastPhongCounts counts{};
+    vk::readBuffer(ctx, pool, p.buffer, &counts, sizeof counts);
+    stats.fastPhongTriangles = counts.triangles;
+    stats.fastPhongFallbacks = counts.fallbacks;
 }
 
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel) {

@@ -8,6 +8,7 @@
 
 #include "buffer.h"
 #include "context.h"
+#include "program.h"
 #include "renderer.h"
 #include "types.h"
 
@@ -106,6 +107,28 @@ std::uint32_t lightingFeatures(const FrameParams& f);
 // True when the frame has more lights than the uniform array holds (the
 // pipelines then read them from the storage buffer: lights.h).
 inline bool needsStorageLights(const FrameParams& f) { return f.lights.size() > gpu::kMaxUniformLights; }
+
+// Fast Phong's triangle pass (fastphong.comp) and its buffer (binding
+// kBindingFastPhong: FastPhongCounts, then one bit per triangle of the
+// geometry), the same in both backends; run when a frame has phong-fast items.
+struct FastPhongPass {
+    vk::Program program;
+    vk::Buffer buffer;
+};
+bool usesFastPhong(const FrameParams& f);
+// The pipeline (layout: the backend's, with bindings.h's push block) and a buffer for no triangles.
+void createFastPhong(FastPhongPass& p, const vk::Context& ctx, const vk::PipelineLayout& layout);
+void destroyFastPhong(FastPhongPass& p, const vk::Context& ctx);
+// Sizes the buffer for the geometry; true when it was recreated (descriptors to rewrite).
+bool sizeFastPhong(FastPhongPass& p, const vk::Context& ctx, std::uint32_t triangleCount);
+// Clears the buffer and runs the pass over every batch (descriptor set b for
+// batch b, push constants for pushStages); its writes become visible to the
+// shader reads of dstStages.
+void recordFastPhong(VkCommandBuffer cmd, const vk::Context& ctx, const FastPhongPass& p,
+                     const vk::PipelineLayout& layout, const GpuGeometry& g, VkShaderStageFlags pushStages,
+                     VkPipelineStageFlags dstStages);
+// After the frame: the counts into stats.
+void readFastPhong(const vk::Context& ctx, VkCommandPool pool, const FastPhongPass& p, FrameStats& stats);
 
 // Throws InputError when a width x height image is beyond the device's limits.
 void checkImageSize(const vk::Context& ctx, int width, int height, std::size_t bytesPerPixel);

@@ -223,6 +223,8 @@ BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames
     p.workItems = stats.workItems;
     p.batches = stats.batches;
     p.setupRanges = stats.setupRanges;
+    p.fastPhongTriangles = stats.fastPhongTriangles;
+    p.fastPhongFallbacks = stats.fastPhongFallbacks;
     return p;
 }
 
@@ -286,6 +288,8 @@ Json recordJson(const BenchPoint& p, const BenchPlan& plan) {
         {"attempts", p.attempts},
         {"batches", p.batches},
         {"setup_ranges", p.setupRanges},
+        {"fast_phong_triangles", p.fastPhongTriangles},
+        {"fast_phong_fallbacks", p.fastPhongFallbacks},
         {"ratio_compute_over_raster", p.ratio ? Json(*p.ratio) : Json(nullptr)},
     };
 }

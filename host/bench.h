@@ -100,6 +100,7 @@ struct BenchPoint {
     std::size_t deviceBytes = 0, geometryBytes = 0, intermediateBytes = 0, workItems = 0;
     int attempts = 1;            // most renders a timed frame needed (compute's work list)
     std::size_t batches = 1, setupRanges = 1; // FrameStats of the last frame
+    std::size_t fastPhongTriangles = 0, fastPhongFallbacks = 0; // phong-fast: triangles, of which exact Phong
     std::optional<double> ratio; // compute / raster median GPU frame time at this point
 };
 

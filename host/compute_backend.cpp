@@ -85,6 +85,7 @@ public:
             VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool_));
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
+            createFastPhong(fastPhong_, ctx, layout_);
             // Constants 2-5 of bindings.h: any model (unused), clipping, storage lights and lighting (unused).
             const std::uint32_t noClipping[] = {kFrameModelAny, 0, 1, kLightingAll},
                                 clipping[] = {kFrameModelAny, 1, 1, kLightingAll};
@@ -114,6 +115,7 @@ public:
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(clipList_, ctx_); // sized for the new ranges at the next frame
         uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Compute, split_.maxBatchTriangles);
+        sizeFastPhong(fastPhong_, ctx_, geometry_.triangleCount);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         ranges_.clear();
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b)
@@ -147,9 +149,16 @@ public:
             if (descriptorsDirty_) writeDescriptors();
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
-                             std::uint32_t(bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size())));
+                             std::uint32_t(1 + bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size())));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
-                for (std::uint32_t band = 0; band < bands; ++band) record(cmd, passes, band, f.wireframe);
+                if (usesFastPhong(f)) {
+                    vk::timerBegin(timer_, cmd);
+                    recordFastPhong(cmd, ctx_, fastPhong_, layout_, geometry_, VK_SHADER_STAGE_COMPUTE_BIT,
+                                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                    vk::timerMark(timer_, cmd, "fastphong");
+                }
+                for (std::uint32_t band = 0; band < bands; ++band)
+                    record(cmd, passes, band, f.wireframe, !usesFastPhong(f));
             });
             // Per range, the most items any band needed (the list is refilled per band).
             std::vector<std::uint32_t> all(bands * ranges_.size()), counts(ranges_.size(), 0);
@@ -163,13 +172,16 @@ public:
         }
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_)) stats.passes.push_back({p.name, p.ms});
+        stats.fastPhongTriangles = stats.fastPhongFallbacks = 0;
+        if (usesFastPhong(f)) readFastPhong(ctx_, pool_, fastPhong_, stats);
         stats.batches = geometry_.batches.size();
         stats.setupRanges = ranges_.size();
         stats.bands = bandCount();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
-                                  uniformLights_.size + image_.size + tileFlags_.size + tileList_.size;
+                                  uniformLights_.size + image_.size + tileFlags_.size + tileList_.size +
+                                  fastPhong_.buffer.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return bandCount() > 1 ? image_ : color_;
     }
@@ -294,9 +306,10 @@ private:
     // One band of the image (all of it unless it exceeds one storage buffer):
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
-    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe) {
+    // startTimer: band 0 begins the timer (false when a pass before it has).
+    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
-        if (band == 0) vk::timerBegin(timer_, cmd);
+        if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
             computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
                            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -537,6 +550,7 @@ private:
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileList] = &tileList_;
+            b[kBindingFastPhong] = &fastPhong_.buffer;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -554,6 +568,7 @@ private:
                 for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1]})
                     vk::destroyProgram(*p, ctx_);
         for (vk::Program* p : {&args_, &raster_, &rasterClipped_, &tiles_, &background_}) vk::destroyProgram(*p, ctx_);
+        destroyFastPhong(fastPhong_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
         pool_ = VK_NULL_HANDLE;
@@ -564,6 +579,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program args_, raster_, rasterClipped_, tiles_, background_;
+    FastPhongPass fastPhong_;
     ModelPasses passes_[kFrameModelAny + 1][kLightingAll + 1]; // by frame model and lighting features
     vk::Timer timer_;
     GpuGeometry geometry_;

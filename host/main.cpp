@@ -61,6 +61,9 @@ int renderCommand(const RenderArgs& a) {
         for (const PassTime& p : renderer.stats().passes) std::cerr << "vkshade: " << p.name << " " << p.ms << " ms\n";
         std::cerr << "vkshade: " << geometry.triangles.size() << " triangles, " << renderer.stats().workItems
                   << " work items, " << renderer.stats().deviceBytes / 1048576.0 << " MiB of device memory\n";
+        if (renderer.stats().fastPhongTriangles > 0)
+            std::cerr << "vkshade: fast Phong: " << renderer.stats().fastPhongFallbacks << " of "
+                      << renderer.stats().fastPhongTriangles << " phong-fast triangles fell back to exact Phong\n";
     }
     writeImage(image, a.output);
     return 0;
@@ -77,7 +80,7 @@ int main(int argc, char** argv) {
     render->add_option("scene", r.scene, "Scene file (JSON, scene format v1: docs/scene-format.md)")->required();
     render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .exr (linear float), ...")->required();
     render->add_option("--shading", r.shading, "Override every object's shading: constant, flat, gouraud, phong, "
-                                               "or a debug view: normals, depth, triangles");
+                                               "phong-fast (Bishop-Weimer), or a debug view: normals, depth, triangles");
     render->add_flag("--wireframe", r.wireframe, "Draw every triangle's edges over its model (white)");
     render->add_option("--size", r.size, "Override the image size, WIDTHxHEIGHT");
     render->add_option("--interpolation", r.interpolation, "Override the interpolation: screen or perspective");

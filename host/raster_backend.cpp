@@ -197,7 +197,8 @@ constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 2;
 
 // draw.h's kPulled: the draw is not indexed and pull.vert fetches its corners.
 bool pulledDraw(const DrawKey& key) {
-    return (key.model == kShadingTriangles || key.wireframe) && key.model != kShadingFlat;
+    return (key.model == kShadingTriangles || key.model == kShadingPhongFast || key.wireframe) &&
+           key.model != kShadingFlat;
 }
 
 // The draw pipeline of one key: vertex inputs as draw.h describes (flat: one
@@ -341,6 +342,7 @@ class RasterBackend final : public BackendImpl {
             // evaluation a triangle).
             const std::uint32_t facetSpec[] = {kFrameModelAny, 1, 1, kLightingAll};
             vk::createComputeProgram(facets_, ctx, layout_, kSpv_facets_comp, kGroupSize1D, 1, facetSpec);
+            createFastPhong(fastPhong_, ctx, layout_);
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             pull_ = vk::createShaderModule(ctx, kSpv_pull_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
@@ -363,6 +365,7 @@ class RasterBackend final : public BackendImpl {
         std::uint64_t cap = split_.maxBatchTriangles > 0 ? std::min<std::uint64_t>(split_.maxBatchTriangles, kMaxDrawTriangles)
                                                          : kMaxDrawTriangles;
         uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Raster, cap);
+        sizeFastPhong(fastPhong_, ctx_, geometry_.triangleCount);
         flat_.resize(geometry_.batches.size());
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
         descriptorsDirty_ = true;
@@ -395,6 +398,8 @@ class RasterBackend final : public BackendImpl {
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_))
             stats.passes.push_back({p.name, p.ms});
+        stats.fastPhongTriangles = stats.fastPhongFallbacks = 0;
+        if (usesFastPhong(f)) readFastPhong(ctx_, pool_, fastPhong_, stats);
         stats.workItems = 0;
         stats.attempts = 1;
         stats.batches = geometry_.batches.size();
@@ -403,6 +408,7 @@ class RasterBackend final : public BackendImpl {
         stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
                                   frame_.size + lights_.size + uniformLights_.size;
         for (const vk::Buffer& s : flat_) stats.intermediateBytes += s.size;
+        stats.intermediateBytes += fastPhong_.buffer.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return pixels_;
     }
@@ -452,6 +458,10 @@ class RasterBackend final : public BackendImpl {
                           VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT);
         }
         vk::timerMark(timer_, cmd, "facets");
+        if (usesFastPhong(f)) {
+            recordFastPhong(cmd, ctx_, fastPhong_, layout_, geometry_, kStages, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
+            vk::timerMark(timer_, cmd, "fastphong");
+        }
 
         VkClearValue clears[2] = {};
         clears[0].color = {{f.background.r, f.background.g, f.background.b, 1.0f}};
@@ -599,6 +609,7 @@ class RasterBackend final : public BackendImpl {
             b[kBindingLights] = &lights_;
             b[kBindingFaceColor] = flat_[s].buffer ? &flat_[s] : &batch.triangles;
             b[kBindingUniformLights] = &uniformLights_;
+            b[kBindingFastPhong] = &fastPhong_.buffer;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -623,6 +634,7 @@ class RasterBackend final : public BackendImpl {
         renderPass_ = VK_NULL_HANDLE;
         vert_ = pull_ = frag_ = VK_NULL_HANDLE;
         vk::destroyProgram(facets_, ctx_);
+        destroyFastPhong(fastPhong_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
         pool_ = VK_NULL_HANDLE;
@@ -633,6 +645,7 @@ class RasterBackend final : public BackendImpl {
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     vk::Program facets_;
+    FastPhongPass fastPhong_;
     VkShaderModule vert_ = VK_NULL_HANDLE, pull_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
     VkRenderPass renderPass_ = VK_NULL_HANDLE;
     VkPipeline pipelines_[kDrawKeys] = {}; // by DrawKey::index(); created on first use

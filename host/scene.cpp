@@ -38,6 +38,7 @@ constexpr EnumName<Shading> kShadingNames[] = {{"constant", Shading::Constant},
                                                {"flat", Shading::Flat},
                                                {"gouraud", Shading::Gouraud},
                                                {"phong", Shading::Phong},
+                                               {"phong-fast", Shading::PhongFast},
                                                {"normals", Shading::Normals},
                                                {"depth", Shading::Depth},
                                                {"triangles", Shading::Triangles}};
@@ -578,7 +579,7 @@ const char* toString(Shading s) {
 }
 
 const char* shadingChoices() {
-    return "constant, flat, gouraud, phong, normals, depth or triangles";
+    return "constant, flat, gouraud, phong, phong-fast, normals, depth or triangles";
 }
 
 std::optional<Shading> parseShading(std::string_view s) {

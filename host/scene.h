@@ -13,7 +13,8 @@ namespace vkshade {
 
 // The lecture's four models, then the debug views (docs/scene-format.md):
 // the interpolated normal as a colour, the depth, a colour per triangle.
-enum class Shading { Constant, Flat, Gouraud, Phong, Normals, Depth, Triangles };
+// Last, Bishop and Weimer's fast Phong (an approximation of Phong).
+enum class Shading { Constant, Flat, Gouraud, Phong, Normals, Depth, Triangles, PhongFast };
 enum class Interpolation { Screen, Perspective };
 enum class NormalsMode { Auto, Average, Provided };
 enum class Cull { None, Back };
@@ -109,7 +110,7 @@ glm::mat4 viewMatrix(const Camera& c);
 glm::mat4 projectionMatrix(const Camera& c, int width, int height);
 
 const char* toString(Shading s);
-// "constant, flat, gouraud, phong, normals, depth or triangles", for messages.
+// "constant, flat, gouraud, phong, phong-fast, normals, depth or triangles", for messages.
 const char* shadingChoices();
 std::optional<Shading> parseShading(std::string_view s);
 std::optional<Interpolation> parseInterpolation(std::string_view s);

@@ -6,6 +6,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   raster.comp
   shade.comp
   facets.comp
+  fastphong.comp
   tiles.comp
   draw.vert
   pull.vert

@@ -25,6 +25,10 @@ layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]
 layout(set = 0, binding = kBindingClipList, std430) buffer ClipList { uint clipList[]; };
 layout(set = 0, binding = kBindingTileFlags, std430) buffer TileFlags { uint tileFlags[]; };
 layout(set = 0, binding = kBindingTileList, std430) buffer TileList { uint tileList[]; };
+layout(set = 0, binding = kBindingFastPhong, std430) buffer FastPhong {
+    FastPhongCounts counts;
+    uint exact[]; // bit g % 32 of word g / 32: triangle g falls back to exact Phong
+} fastPhong;
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {

@@ -56,10 +56,17 @@ VKSHADE_CONST(uint, kShadingPhong, 3u);
 VKSHADE_CONST(uint, kShadingNormals, 4u);
 VKSHADE_CONST(uint, kShadingDepth, 5u);
 VKSHADE_CONST(uint, kShadingTriangles, 6u);
-VKSHADE_CONST(uint, kShadingModels, 7u);
+// Bishop and Weimer's fast Phong shading (fastphong.h).
+VKSHADE_CONST(uint, kShadingPhongFast, 7u);
+VKSHADE_CONST(uint, kShadingModels, 8u);
 // The compute passes' specialization constant 2 (bindings.h): the one model of
 // every draw item this frame, or any model (each item's own, read per item).
-VKSHADE_CONST(uint, kFrameModelAny, 7u);
+VKSHADE_CONST(uint, kFrameModelAny, 8u);
+// Fast Phong falls back to exact Phong for a triangle over which the unit
+// normal, or the direction to the eye or to a point or spot light, turns by
+// more than this angle between two corners: cos(kFastPhongMaxSpreadDeg).
+VKSHADE_CONST(float, kFastPhongMaxSpreadDeg, 15.0);
+VKSHADE_CONST(float, kFastPhongMinCos, 0.96592583);
 VKSHADE_CONST(uint, kInterpolationScreen, 0u);
 VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
 VKSHADE_CONST(uint, kCullNone, 0u);
@@ -96,7 +103,10 @@ VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);
 VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: some triangle covers a pixel
 VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices, then the others' from the end
-VKSHADE_CONST(uint, kBindingCount, 16u);
+// Fast Phong (fastphong.comp): phong-fast triangles and fallbacks counted,
+// then one bit per triangle of the geometry (global index): exact Phong.
+VKSHADE_CONST(uint, kBindingFastPhong, 16u);
+VKSHADE_CONST(uint, kBindingCount, 17u);
 // The raster backend's set has the same numbering; it leaves 6, 8-12, 14 and
 // 15 unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
 

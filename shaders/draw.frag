@@ -10,6 +10,7 @@
 #include "draw.h"
 #include "debug.h"
 #include "lighting.h"
+#include "fastphong.h"
 
 layout(location = 0) in vec4 inA;
 layout(location = 1) in vec3 inB;
@@ -38,12 +39,19 @@ void main() {
             a /= inA.w;
             b /= inA.w;
         }
-        if (kModel == kShadingGouraud)
+        if (kModel == kShadingGouraud) {
             color = a;
-        else if (kModel == kShadingPhong)
+        } else if (kModel == kShadingPhong) {
             color = lightingModel(b, safeNormalize(a), draw.item);
-        else
+        } else if (kModel == kShadingNormals) {
             color = normalColor(safeNormalize(a));
+        } else { // fast Phong: a holds the interpolation weights
+            uvec4 t = triangles[inTriangle];
+            uint g = draw.triangle.x + inTriangle;
+            bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
+            color = fastPhongColor(a, positions[t.x].xyz, positions[t.y].xyz, positions[t.z].xyz, normals[t.x].xyz,
+                                   normals[t.y].xyz, normals[t.z].xyz, draw.item, exact);
+        }
     }
     if (kWireframe) {
         uvec4 t = triangles[inTriangle];

@@ -25,11 +25,11 @@ layout(constant_id = 0) const uint kModel = kShadingPhong;              // kShad
 layout(constant_id = 1) const uint kInterpolation = kInterpolationScreen; // kInterpolation*
 // Constant 6: the wireframe overlay (debug.h) over the model.
 layout(constant_id = 6) const bool kWireframe = false;
-// The triangles view and the wireframe need each fragment's triangle, which
+// The triangles view, fast Phong and the wireframe need each fragment's triangle, which
 // the shared vertices of an indexed draw cannot carry: those draws are not
 // indexed, and pull.vert fetches each corner's vertex through the triangle
 // list (flat draws are not indexed anyway). The host's pulledDraw() agrees.
-const bool kPulled = (kModel == kShadingTriangles || kWireframe) && kModel != kShadingFlat;
+const bool kPulled = (kModel == kShadingTriangles || kModel == kShadingPhongFast || kWireframe) && kModel != kShadingFlat;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
 #include "lights.h" // specialization constant 4
@@ -39,6 +39,11 @@ layout(push_constant) uniform DrawPush { DrawPushGpu draw; };
 layout(set = 0, binding = kBindingPositions, std430) readonly buffer Positions { vec4 positions[]; };
 layout(set = 0, binding = kBindingNormals, std430) readonly buffer Normals { vec4 normals[]; };
 layout(set = 0, binding = kBindingTriangles, std430) readonly buffer Triangles { uvec4 triangles[]; };
+// Fast Phong's fallback bits (fastphong.comp), by global triangle index.
+layout(set = 0, binding = kBindingFastPhong, std430) readonly buffer FastPhong {
+    FastPhongCounts counts;
+    uint exact[];
+} fastPhong;
 
 // Vertex inputs. Indexed draws (constant, Gouraud, Phong): location 0 the
 // world position, location 1 the world normal. Flat draws are not indexed:

@@ -9,5 +9,5 @@ layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inSecond; // normal, or flat's facet colour
 
 void main() {
-    emitVertex(inPosition, inSecond, kModel == kShadingFlat ? uint(gl_VertexIndex) / 3u : 0u);
+    emitVertex(inPosition, inSecond, kModel == kShadingFlat ? uint(gl_VertexIndex) / 3u : 0u, 0u);
 }

@@ -8,5 +8,5 @@
 void main() {
     uint t = uint(gl_VertexIndex) / 3u;
     uint v = triangles[t][uint(gl_VertexIndex) % 3u];
-    emitVertex(positions[v].xyz, normals[v].xyz, t);
+    emitVertex(positions[v].xyz, normals[v].xyz, t, uint(gl_VertexIndex) % 3u);
 }

@@ -5,10 +5,13 @@
 // intensities and Phong normals/positions are interpolated along the two
 // polygon edges the scanline crosses (I4, I5) and then along the scanline (Ip).
 // The debug views take the same paths (debug.h): the normal as Phong's, the
-// depth and the triangle from the visibility key.
+// depth and the triangle from the visibility key. Fast Phong (fastphong.h)
+// interpolates the weights b themselves, the corners carrying (1, 0, 0),
+// (0, 1, 0) and (0, 0, 1).
 #include "bindings.h"
 #include "debug.h"
 #include "lighting.h"
+#include "fastphong.h"
 #include "interpolation.h"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -18,10 +21,14 @@ layout(constant_id = 6) const uint kShadeMode = kShadeEveryPixel;
 // Specialization constant 7: the wireframe overlay (debug.h) over every model.
 layout(constant_id = 7) const bool kWireframe = false;
 
-// The vertex values of the original triangle's corner k.
-Varying cornerValue(uint vertex, uint shading) {
+// The vertex values of the original triangle's corner with this vertex and
+// unit vector (corner k: the k-th basis vector).
+Varying cornerValue(uint vertex, vec3 basis, uint shading) {
     Varying v;
-    if (shading == kShadingGouraud) {
+    if (shading == kShadingPhongFast) {
+        v.a = basis;
+        v.b = vec3(0.0);
+    } else if (shading == kShadingGouraud) {
         v.a = vertexOut[vertex].color.xyz;
         v.b = vec3(0.0);
     } else {
@@ -94,7 +101,8 @@ Varying homogeneousInterpolate(vec4 c0, vec4 c1, vec4 c2, Varying A0, Varying A1
 // for each invocation.)
 Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
     vec4 c0 = vertexOut[tri.x].clip, c1 = vertexOut[tri.y].clip, c2 = vertexOut[tri.z].clip;
-    Varying A0 = cornerValue(tri.x, shading), A1 = cornerValue(tri.y, shading), A2 = cornerValue(tri.z, shading);
+    Varying A0 = cornerValue(tri.x, vec3(1, 0, 0), shading), A1 = cornerValue(tri.y, vec3(0, 1, 0), shading),
+            A2 = cornerValue(tri.z, vec3(0, 0, 1), shading);
     bool perspective = frame.options.x == kInterpolationPerspective;
     float ys = float(pixel.y) + 0.5, xp = float(pixel.x) + 0.5;
     float x4 = 3.0e38, x5 = -3.0e38;
@@ -160,16 +168,24 @@ void main() {
         }
         // Interpolation and per-pixel lighting as a loop that runs once or not
         // at all: lavapipe skips a loop no lane enters, not an untaken branch.
-        uint interpolated =
-            shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ? 1u : 0u;
+        uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
+                                    shading == kShadingPhongFast
+                                ? 1u
+                                : 0u;
         for (uint once = 0u; once < interpolated; ++once) {
             Varying v = interpolatePixel(tri, shading, pixel);
-            if (shading == kShadingGouraud)
+            if (shading == kShadingGouraud) {
                 color = v.a;
-            else if (shading == kShadingPhong)
+            } else if (shading == kShadingPhong) {
                 color = lightingModel(v.b, safeNormalize(v.a), m);
-            else
+            } else if (shading == kShadingNormals) {
                 color = normalColor(safeNormalize(v.a));
+            } else {
+                uint g = push.base + t;
+                bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
+                color = fastPhongColor(v.a, positions[tri.x].xyz, positions[tri.y].xyz, positions[tri.z].xyz,
+                                       normals[tri.x].xyz, normals[tri.y].xyz, normals[tri.z].xyz, m, exact);
+            }
         }
         if (kWireframe)
             color = wireframeOverlay(color, vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip,

@@ -47,6 +47,14 @@ struct DrawPushGpu {
     uvec4 triangle; // x: global index of the batch's triangle 0 (the triangles view)
 };
 
+// The head of fast Phong's buffer (binding kBindingFastPhong); the bits follow.
+struct FastPhongCounts {
+    uint triangles; // phong-fast triangles of the frame
+    uint fallbacks; // of which shaded with exact Phong
+    uint unused0;
+    uint unused1;
+};
+
 struct VertexOut {
     vec4 clip;  // clip-space position
     vec4 color; // xyz: Gouraud intensity (lighting at the vertex)
@@ -71,6 +79,7 @@ static_assert(sizeof(LightGpu) == 64);
 static_assert(kMaxUniformLights * sizeof(LightGpu) <= 16384);
 static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
+static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
 static_assert(sizeof(Counters) == 96);
 } // namespace vkshade::gpu

@@ -287,6 +287,54 @@ dvec3 phongFragment(const Scene& scene, const Triangle& tri, dvec3 b) {
 }
 
 // ---------------------------------------------------------------------------
+// Fast Phong (Bishop and Weimer; spec "Fast Phong").
+
+constexpr double kFastPhongMaxSpreadDeg = 15.0;
+
+// The smallest cosine between the directions of three vectors (-1 when one is zero).
+double smallestCosine(dvec3 u0, dvec3 u1, dvec3 u2) {
+    dvec3 a = normalizeOrZero(u0), b = normalizeOrZero(u1), c = normalizeOrZero(u2);
+    if (a == dvec3(0.0) || b == dvec3(0.0) || c == dvec3(0.0)) return -1.0;
+    return std::min({glm::dot(a, b), glm::dot(b, c), glm::dot(c, a)});
+}
+
+// The triangle falls back to exact Phong when its vertex normals, or the directions from
+// its corners to the eye or to a point or spot light, differ by more than 15 degrees.
+bool fastPhongFallback(const Scene& scene, const Triangle& tri) {
+    const double minCos = std::cos(glm::radians(kFastPhongMaxSpreadDeg));
+    if (!(smallestCosine(tri.normal[0], tri.normal[1], tri.normal[2]) >= minCos)) return true;
+    auto spread = [&](dvec3 x) { return smallestCosine(x - tri.world[0], x - tri.world[1], x - tri.world[2]); };
+    if (!(spread(dvec3(scene.camera.eye)) >= minCos)) return true;
+    for (const Light& light : scene.lights)
+        if (light.type != Light::Type::Directional && !(spread(dvec3(light.position)) >= minCos)) return true;
+    return false;
+}
+
+// The second-order Taylor expansion of N / |N|, N = Nc + s A + t B, about the centroid
+// s = t = 0, where (s, t) = (b1 - 1/3, b2 - 1/3).
+dvec3 taylorNormal(const Triangle& tri, dvec3 b) {
+    const dvec3 nc = (tri.normal[0] + tri.normal[1] + tri.normal[2]) / 3.0;
+    const dvec3 A = tri.normal[1] - tri.normal[0], B = tri.normal[2] - tri.normal[0];
+    const double m = glm::dot(nc, nc), a = glm::dot(nc, A), c = glm::dot(nc, B);
+    const double s = b[1] - 1.0 / 3.0, t = b[2] - 1.0 / 3.0;
+    // |N|^2 = m (1 + e), e = e1 + e2 with e1 = 2 (s a + t c) / m and e2 = |s A + t B|^2 / m;
+    // 1 / sqrt(1 + e) = 1 - e / 2 + 3 e^2 / 8 - ...; keep the terms up to second order in (s, t).
+    const dvec3 linear = s * A + t * B;
+    const double e1 = 2.0 * (s * a + t * c) / m, e2 = glm::dot(linear, linear) / m;
+    const dvec3 first = linear - nc * (e1 / 2.0);
+    const dvec3 second = -linear * (e1 / 2.0) + nc * (-e2 / 2.0 + 3.0 * e1 * e1 / 8.0);
+    return (nc + first + second) / std::sqrt(m);
+}
+
+// phong-fast: the lighting at the centroid with the expanded normal (not renormalised),
+// or exact Phong for a triangle that falls back.
+dvec3 phongFastFragment(const Scene& scene, const Triangle& tri, dvec3 b) {
+    if (fastPhongFallback(scene, tri)) return phongFragment(scene, tri, b);
+    const dvec3 centroid = (tri.world[0] + tri.world[1] + tri.world[2]) / 3.0;
+    return lighting(scene, tri.item->material, centroid, taylorNormal(tri, b));
+}
+
+// ---------------------------------------------------------------------------
 // The debug views and the wireframe (spec "Debug views").
 
 // normals: the interpolated unit normal N = normalise(sum b_i N_i) as 0.5 N + 0.5.
@@ -347,11 +395,24 @@ dvec3 fragment(const Scene& scene, const Triangle& tri, const Barycentrics& bary
         return depthFragment(scene, z);
     case Shading::Triangles:
         return trianglesFragment(index);
+    case Shading::PhongFast:
+        return phongFastFragment(scene, tri, b);
     }
     return dvec3(0.0);
 }
 
 } // namespace
+
+std::size_t fastPhongFallbacks(const Scene& scene, const Geometry& geometry) {
+    const dmat4 viewProjection = dmat4(projectionMatrix(scene.camera, scene.width, scene.height)) *
+                                 dmat4(viewMatrix(scene.camera));
+    std::size_t count = 0;
+    for (const glm::uvec4& t : geometry.triangles) {
+        Triangle tri = setupTriangle(geometry, t, viewProjection);
+        count += tri.item->shading == Shading::PhongFast && fastPhongFallback(scene, tri);
+    }
+    return count;
+}
 
 Image renderReference(const Scene& scene, const Geometry& geometry) {
     const int width = scene.width, height = scene.height;

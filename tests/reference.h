@@ -14,4 +14,8 @@ namespace vkshade {
 // Uncovered pixels are scene.background; alpha is 1. Meant for small images.
 Image renderReference(const Scene& scene, const Geometry& geometry);
 
+// Fast Phong: how many of the geometry's phong-fast triangles fall back to
+// exact Phong for the scene's camera and lights (docs/scene-format.md).
+std::size_t fastPhongFallbacks(const Scene& scene, const Geometry& geometry);
+
 } // namespace vkshade

@@ -36,7 +36,7 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
     Renderer& fast = rendererFor(Backend::Compute);
     // The four models and the debug views, each also with the wireframe overlay (in screen mode).
     for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong,
-                          Shading::Normals, Shading::Depth, Shading::Triangles})
+                          Shading::Normals, Shading::Depth, Shading::Triangles, Shading::PhongFast})
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
             for (bool wireframe : {false, true})
                 for (bool nearCut : {false, true}) {

@@ -392,7 +392,7 @@ TEST(SceneErrors, CameraMatricesStayFinite) {
 
 TEST(SceneErrors, Enums) {
     expectError(withExtra(R"("shading": "blinn")").text(), "/shading",
-                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"normals\", \"depth\", \"triangles\", got \"blinn\"");
+                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"phong-fast\", \"normals\", \"depth\", \"triangles\", got \"blinn\"");
     expectError(withExtra(R"("shading": "Phong")").text(), "/shading", "got \"Phong\"");
     expectError(withExtra(R"("interpolation": "linear")").text(), "/interpolation",
                 "expected one of \"screen\", \"perspective\", got \"linear\"");
@@ -575,7 +575,9 @@ TEST(SceneFile, LightingDemoScenesParse) {
     ASSERT_EQ(blinn.objects.size(), 3u);
     EXPECT_EQ(blinn.objects[1].material.specular, Specular::Phong);
     EXPECT_EQ(blinn.objects[2].material.specular, Specular::Blinn);
-    for (const Scene* s : {&spot, &blinn})
+    Scene fast = loadScene(sourceDir() / "scenes" / "fast-phong.json");
+    EXPECT_EQ(fast.shading, Shading::PhongFast);
+    for (const Scene* s : {&spot, &blinn, &fast})
         for (const SceneObject& o : s->objects)
             EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
 }
@@ -593,13 +595,13 @@ TEST(Scene, DebugViewKeys) {
     expectError(withExtra(R"("wireframe": 1)").text(), "/wireframe", "expected a boolean, got number");
     expectError(withExtra(R"("wireframe": "on")").text(), "/wireframe", "expected a boolean, got string");
     expectError(withExtra(R"("shading": "normal")").text(), "/shading",
-                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"normals\", \"depth\", "
+                "expected one of \"constant\", \"flat\", \"gouraud\", \"phong\", \"phong-fast\", \"normals\", \"depth\", "
                 "\"triangles\", got \"normal\"");
 }
 
 TEST(SceneEnums, NamesRoundTrip) {
     for (Shading s : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Normals,
-                      Shading::Depth, Shading::Triangles})
+                      Shading::Depth, Shading::Triangles, Shading::PhongFast})
         EXPECT_EQ(parseShading(toString(s)), s);
     EXPECT_EQ(parseShading("phong"), Shading::Phong);
     EXPECT_FALSE(parseShading("PHONG"));
