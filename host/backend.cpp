@@ -132,7 +132,7 @@ std::vector<gpu::ItemGpu> makeItemsGpu(const FrameParams& f, std::uint32_t itemC
     for (std::uint32_t i = 0; i < itemCount; ++i) {
         const Material& m = f.materials[i];
         items[i].ka = glm::vec4(m.ka, 0.0f);
-        items[i].kd = glm::vec4(m.kd, 0.0f);
+        items[i].kd = glm::vec4(m.kd, m.transparency);
         items[i].ks = glm::vec4(m.ks, m.shininess);
         items[i].info =
             glm::uvec4(std::uint32_t(f.shading[i]),
@@ -208,6 +208,10 @@ std::size_t uploadUniformLights(const vk::Context& ctx, VkCommandPool pool, vk::
     data.resize(std::min<std::size_t>(data.size(), gpu::kMaxUniformLights));
     vk::uploadBuffer(ctx, pool, lights, data.data(), data.size() * sizeof(gpu::LightGpu));
     return data.size() * sizeof(gpu::LightGpu);
+}
+
+bool hasTransparency(const FrameParams& f) {
+    return std::any_of(f.materials.begin(), f.materials.end(), [](const Material& m) { return m.transparency > 0.0f; });
 }
 
 bool usesFastPhong(const FrameParams& f) {

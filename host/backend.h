@@ -116,6 +116,8 @@ struct FastPhongPass {
     vk::Buffer buffer;
 };
 bool usesFastPhong(const FrameParams& f);
+// Whether some draw item of the frame is transparent (kt > 0): depth peeling.
+bool hasTransparency(const FrameParams& f);
 // The pipeline (layout: the backend's, with bindings.h's push block) and a buffer for no triangles.
 void createFastPhong(FastPhongPass& p, const vk::Context& ctx, const vk::PipelineLayout& layout);
 void destroyFastPhong(FastPhongPass& p, const vk::Context& ctx);

@@ -36,6 +36,8 @@ constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
 
 // Bytes of per-pixel intermediates: visibility (8) and linear colour (16).
 constexpr std::size_t kBytesPerPixel = 8 + 16;
+// And with transparency: the accumulation (16) and two layers of keys (8 each).
+constexpr std::size_t kTransparencyBytesPerPixel = 16 + 8 + 8;
 // The work list grows to fit a frame's (triangle, tile) items, up to this many
 // (8 bytes each) and what one storage buffer holds; beyond that a batch's
 // triangles go through setup and raster in several ranges.
@@ -96,6 +98,15 @@ public:
             const std::uint32_t background[] = {kShadingConstant, 1, 1, 0, kShadeBackgroundOnly};
             vk::createComputeProgram(background_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
                                      background);
+            // Transparency: the raster pass of the peel passes (constant 8,
+            // bindings.h), without and with clipping, and the composite.
+            const std::uint32_t peel[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kPeelTriangles},
+                                peelClipping[] = {kFrameModelAny, 1, 1, kLightingAll, 0, 0, kPeelTriangles};
+            vk::createComputeProgram(rasterPeel_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peel);
+            vk::createComputeProgram(rasterPeelClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peelClipping);
+            const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
+            vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+                                     composite);
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -124,15 +135,17 @@ public:
     }
 
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
-        checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
+        const bool transparent = hasTransparency(f);
+        checkImageSize(ctx_, f.width, f.height, kBytesPerPixel + (transparent ? kTransparencyBytesPerPixel : 0));
         resizeFrame(f.width, f.height);
+        if (transparent) ensureTransparency();
         ensureWork();
         ensureClipList();
         limitRanges();
         growRangeCounts();
         setLights(f);
 
-        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f), f.wireframe);
+        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f), f.wireframe, transparent);
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
@@ -149,7 +162,9 @@ public:
             if (descriptorsDirty_) writeDescriptors();
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
-                             std::uint32_t(1 + bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size())));
+                             std::uint32_t(1 + bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
+                                                       (transparent ? 1 + kMaxTransparentLayers *
+                                                                              (2 + 4 * ranges_.size()) : 0))));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
                 if (usesFastPhong(f)) {
                     vk::timerBegin(timer_, cmd);
@@ -158,10 +173,11 @@ public:
                     vk::timerMark(timer_, cmd, "fastphong");
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
-                    record(cmd, passes, band, f.wireframe, !usesFastPhong(f));
+                    record(cmd, passes, band, f.wireframe, !usesFastPhong(f), transparent);
             });
-            // Per range, the most items any band needed (the list is refilled per band).
-            std::vector<std::uint32_t> all(bands * ranges_.size()), counts(ranges_.size(), 0);
+            // Per range, the most items any band or peel pass needed.
+            const std::size_t passes = transparent ? 1 + kMaxTransparentLayers : 1;
+            std::vector<std::uint32_t> all(passes * bands * ranges_.size()), counts(ranges_.size(), 0);
             vk::readBuffer(ctx_, pool_, rangeCounts_, all.data(), all.size() * sizeof(std::uint32_t));
             stats.workItems = 0;
             for (std::size_t i = 0; i < all.size(); ++i) {
@@ -181,7 +197,7 @@ public:
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
                                   uniformLights_.size + image_.size + tileFlags_.size + tileList_.size +
-                                  fastPhong_.buffer.size;
+                                  fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return bandCount() > 1 ? image_ : color_;
     }
@@ -191,6 +207,8 @@ private:
     struct ModelPasses {
         vk::Program vertex, setup, clip;
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
+        vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
+        vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
     };
 
     // The shade pass over covered tiles and a background pass (the fast path),
@@ -214,10 +232,20 @@ private:
     // The lights come from the storage buffer (constant 4): on lavapipe 22.3
     // the uniform array measured no faster here (a loop index is not a
     // uniform offset to it, so each lane loads on its own either way).
-    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, bool wireframe) {
-        ModelPasses& p = passes_[model][lighting];
-        const std::uint32_t spec[] = {model, 1, 1, lighting};       // constants 2-5 of bindings.h
-        const std::uint32_t noClipping[] = {model, 0, 1, lighting}; // the setup pass proper
+    // With transparency the setup and clip passes leave the transparent
+    // triangles to the peel passes (constant 8 of bindings.h).
+    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, bool wireframe, bool transparency) {
+        ModelPasses& p = passes_[transparency][model][lighting];
+        const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
+        // Constants 2-8 of bindings.h (6 and 7 are shade.comp's, unused here).
+        const std::uint32_t spec[] = {model, 1, 1, lighting, 0, 0, which};
+        const std::uint32_t noClipping[] = {model, 0, 1, lighting, 0, 0, which}; // the setup pass proper
+        const std::uint32_t peelSpec[] = {model, 1, 1, lighting, 0, 0, kPeelTriangles};
+        const std::uint32_t peelNoClipping[] = {model, 0, 1, lighting, 0, 0, kPeelTriangles};
+        if (transparency && !p.peelSetup.pipeline)
+            vk::createComputeProgram(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
+        if (transparency && !p.peelClip.pipeline)
+            vk::createComputeProgram(p.peelClip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelSpec);
         // Constant 6 of shade.comp: the covered tiles only (the background has
         // its own pass), or every pixel for the reference passes.
         const std::uint32_t shadeSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel,
@@ -229,6 +257,11 @@ private:
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
                                      shadeSpec);
+        const std::uint32_t layerSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
+                                           wireframe ? 1u : 0u};
+        if (transparency && !p.layer[wireframe].pipeline)
+            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+                                     layerSpec);
         return p;
     }
 
@@ -303,11 +336,74 @@ private:
                        VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     }
 
+    // Binds p and dispatches it over `invocations` invocations with the push constants.
+    void run1D(VkCommandBuffer cmd, const vk::Program& p, PassPush push, std::uint64_t invocations) {
+        vk::Groups1D groups = vk::groups1D(ctx_, p, invocations);
+        push.stride = groups.stride;
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+        vk::dispatch1D(cmd, groups);
+    }
+
+    // The passes that rasterize a setup range: the opaque ones, or a peel pass's.
+    struct RangePrograms {
+        const vk::Program *setup, *clip, *raster, *rasterClipped;
+    };
+
+    // Setup, clip, args and raster over range r (its batch's set bound), then
+    // the range's item count into rangeCounts_[slot] (refit reads the most of
+    // every slot of a range) and the counters emptied for the next range.
+    // flags: the passes' push.flags (kFirstLayer).
+    void rasterizeRange(VkCommandBuffer cmd, const RangePrograms& p, std::size_t r, std::size_t slot,
+                        std::uint32_t flags, std::uint32_t bandFirst, std::uint32_t bandRows) {
+        const SetupRange& range = ranges_[r];
+        const GpuBatch& batch = geometry_.batches[range.batch];
+        run1D(cmd, *p.setup, {range.count, range.first, 0, batch.firstTriangle, flags, bandFirst, bandRows},
+              (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
+        passBarrier(cmd);
+        vk::timerMark(timer_, cmd, "setup");
+
+        // The triangles setup left for clipping (usually none: an empty dispatch).
+        PassPush push = indirectPush(batch.firstTriangle, bandFirst, bandRows);
+        push.flags = flags;
+        recordArgs(cmd, push);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.clip->pipeline);
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clipArgs));
+        passBarrier(cmd);
+        vk::timerMark(timer_, cmd, "clip");
+        recordArgs(cmd, push);
+        vk::timerMark(timer_, cmd, "args");
+
+        // The items of unclipped triangles, then those of clipped ones (raster.comp).
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.raster->pipeline);
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+        passBarrier(cmd); // both update the visibility buffer
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.rasterClipped->pipeline);
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+        passBarrier(cmd);
+        vk::timerMark(timer_, cmd, "raster");
+
+        // Record the range's item count, then empty the list for the next range.
+        computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+        VkBufferCopy copy = {offsetof(Counters, workCount), slot * sizeof(std::uint32_t), sizeof(std::uint32_t)};
+        vkCmdCopyBuffer(cmd, counters_.buffer, rangeCounts_.buffer, 1, &copy);
+        // The fill must follow the copy's read (same stage: an execution dependency).
+        VkMemoryBarrier readDone = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &readDone, 0,
+                             nullptr, 0, nullptr);
+        static_assert(offsetof(Counters, clipCount) == offsetof(Counters, workCount) + 8);
+        vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), 3 * sizeof(std::uint32_t), 0u);
+        computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    }
+
     // One band of the image (all of it unless it exceeds one storage buffer):
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
     // startTimer: band 0 begins the timer (false when a pass before it has).
-    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer) {
+    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer,
+                bool transparency) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -323,16 +419,6 @@ private:
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         vk::timerMark(timer_, cmd, "clear");
 
-        // count elements, handled by `invocations` invocations.
-        auto run1D = [&](const vk::Program& p, PassPush push, std::uint64_t invocations) {
-            vk::Groups1D groups = vk::groups1D(ctx_, p, invocations);
-            push.stride = groups.stride;
-            push.bandFirst = bandFirst;
-            push.bandRows = bandRows;
-            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-            vk::dispatch1D(cmd, groups);
-        };
         auto bindBatch = [&](std::uint32_t b) {
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b], 0,
                                     nullptr);
@@ -343,54 +429,15 @@ private:
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
             if (band == 0) { // each batch keeps its vertexOut for the later bands
-                run1D(passes.vertex, {batch.vertexCount, 0, 0, batch.firstTriangle, 0}, batch.vertexCount);
+                run1D(cmd, passes.vertex, {batch.vertexCount, 0, 0, batch.firstTriangle, 0, bandFirst, bandRows},
+                      batch.vertexCount);
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "vertex");
             }
 
-            for (; r < ranges_.size() && ranges_[r].batch == b; ++r) {
-                const SetupRange& range = ranges_[r];
-                run1D(passes.setup, {range.count, range.first, 0, batch.firstTriangle, 0},
-                      (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
-                passBarrier(cmd);
-                vk::timerMark(timer_, cmd, "setup");
-
-                // The triangles setup left for clipping (usually none: an empty dispatch).
-                const PassPush push = indirectPush(batch.firstTriangle, bandFirst, bandRows);
-                recordArgs(cmd, push);
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.clip.pipeline);
-                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clipArgs));
-                passBarrier(cmd);
-                vk::timerMark(timer_, cmd, "clip");
-                recordArgs(cmd, push);
-                vk::timerMark(timer_, cmd, "args");
-
-                // The items of unclipped triangles, then those of clipped ones (raster.comp).
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, raster_.pipeline);
-                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
-                passBarrier(cmd); // both update the visibility buffer
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, rasterClipped_.pipeline);
-                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
-                passBarrier(cmd);
-                vk::timerMark(timer_, cmd, "raster");
-
-                // Record the range's item count, then empty the list for the next range.
-                computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
-                               VK_PIPELINE_STAGE_TRANSFER_BIT);
-                VkBufferCopy copy = {offsetof(Counters, workCount), (band * ranges_.size() + r) * sizeof(std::uint32_t),
-                                     sizeof(std::uint32_t)};
-                vkCmdCopyBuffer(cmd, counters_.buffer, rangeCounts_.buffer, 1, &copy);
-                // The fill must follow the copy's read (same stage: an execution dependency).
-                VkMemoryBarrier readDone = {VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-                vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1,
-                                     &readDone, 0, nullptr, 0, nullptr);
-                static_assert(offsetof(Counters, clipCount) == offsetof(Counters, workCount) + 8);
-                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), 3 * sizeof(std::uint32_t), 0u);
-                computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                               VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
-                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-            }
+            for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
+                rasterizeRange(cmd, {&passes.setup, &passes.clip, &raster_, &rasterClipped_}, r,
+                               band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
         // The fast path shades the covered tiles only: the tiles the setup and
@@ -400,7 +447,7 @@ private:
         const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
         if (shadeByTiles()) {
             const std::uint32_t bandTiles = bandTileCount(bandRows);
-            run1D(tiles_, {bandTiles, 0, 0, 0, 0}, bandTiles);
+            run1D(cmd, tiles_, {bandTiles, 0, 0, 0, 0, bandFirst, bandRows}, bandTiles);
             passBarrier(cmd);
             recordArgs(cmd, indirectPush(0, bandFirst, bandRows));
             PassPush push = {bandTiles, 0, maxGroupsX * kGroupSize1D, 0, kShadeBackground, bandFirst, bandRows};
@@ -429,6 +476,7 @@ private:
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
         }
+        if (transparency) recordTransparency(cmd, passes, wireframe, band, bandFirst, bandRows);
         if (bandCount() > 1) { // the band's rows into the image
             computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                            VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
@@ -477,6 +525,7 @@ private:
         vk::destroyBuffer(image_, ctx_);
         vk::destroyBuffer(tileFlags_, ctx_);
         vk::destroyBuffer(tileList_, ctx_);
+        for (vk::Buffer* b : {&accum_, &layerKeys_, &prevKeys_}) vk::destroyBuffer(*b, ctx_); // made again when needed
         width_ = height_ = bandRows_ = 0; // until every buffer exists
         descriptorsDirty_ = true;
         const std::size_t pixels = std::size_t(width) * rows;
@@ -490,6 +539,91 @@ private:
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
         height_ = height;
+    }
+
+    // The transparency buffers of the band (kept until the size changes).
+    void ensureTransparency() {
+        if (accum_.buffer && layerKeys_.buffer && prevKeys_.buffer) return;
+        const std::size_t pixels = std::size_t(width_) * bandRows_;
+        descriptorsDirty_ = true;
+        vk::createBuffer(accum_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(layerKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(prevKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+    }
+
+    // Depth peeling over the band, after the opaque shade (docs/scene-format.md,
+    // "Transparency"): kMaxTransparentLayers times, the peel pass finds each
+    // pixel's nearest transparent fragment in front of the opaque surface and
+    // behind the last layer, and the layer pass composites it front to back
+    // into the accumulation; then the accumulation goes over the colour.
+    void recordTransparency(VkCommandBuffer cmd, const ModelPasses& passes, bool wireframe, std::uint32_t band,
+                            std::uint32_t bandFirst, std::uint32_t bandRows) {
+        const vk::Program& layer = passes.layer[wireframe];
+        auto transferToShader = [&] {
+            computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+        };
+        auto shaderToTransfer = [&] {
+            computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+        };
+        passBarrier(cmd);     // the opaque shade's colour, before the composite reads it
+        shaderToTransfer();   // and every earlier pass's access before the fills
+        vkCmdFillBuffer(cmd, accum_.buffer, 0, VK_WHOLE_SIZE, 0u); // C = 0, 1 - T = 0
+        for (std::uint32_t k = 0; k < kMaxTransparentLayers; ++k) {
+            if (k > 0) { // this layer peels past the last one
+                shaderToTransfer();
+                VkBufferCopy copy = {0, 0, layerKeys_.size};
+                vkCmdCopyBuffer(cmd, layerKeys_.buffer, prevKeys_.buffer, 1, &copy);
+                computeBarrier(cmd, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                               VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+            }
+            vkCmdFillBuffer(cmd, layerKeys_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu); // no fragment yet
+            if (shadeByTiles()) { // the tiles this layer covers, listed afresh
+                vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
+                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, tileCount), sizeof(std::uint32_t), 0u);
+                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, emptyTiles), sizeof(glm::uvec4), 0u);
+            }
+            transferToShader();
+            // The transparent triangles through setup, clip and raster in peel mode; their item
+            // counts go to the layer's own slots of rangeCounts_.
+            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &rasterPeel_, &rasterPeelClipped_};
+            const std::size_t slots = std::size_t(bandCount()) * ranges_.size();
+            for (std::size_t r = 0; r < ranges_.size(); ++r) {
+                if (r == 0 || ranges_[r].batch != ranges_[r - 1].batch)
+                    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1,
+                                            &layout_.sets[ranges_[r].batch], 0, nullptr);
+                rasterizeRange(cmd, peel, r, (1 + k) * slots + band * ranges_.size() + r, k == 0 ? kFirstLayer : 0u,
+                               bandFirst, bandRows);
+            }
+            const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+            if (shadeByTiles()) { // the covered tiles' list and the layer pass's indirect dispatch
+                const std::uint32_t bandTiles = bandTileCount(bandRows);
+                run1D(cmd, tiles_, {bandTiles, 0, 0, 0, 0, bandFirst, bandRows}, bandTiles);
+                passBarrier(cmd);
+                recordArgs(cmd, indirectPush(0, bandFirst, bandRows));
+            }
+            for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+                const GpuBatch& batch = geometry_.batches[b];
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b], 0,
+                                        nullptr);
+                PassPush push = {batch.triangleCount, 0, 0, batch.firstTriangle, 0, bandFirst, bandRows};
+                if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
+                vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layer.pipeline);
+                if (shadeByTiles())
+                    vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
+                else
+                    vk::dispatch2D(cmd, layer, width_, bandRows);
+                passBarrier(cmd); // batches update the same accumulation
+            }
+            vk::timerMark(timer_, cmd, "layer");
+        }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, composite_.pipeline);
+        PassPush push = {0, 0, 0, 0, 0, bandFirst, bandRows};
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vk::dispatch2D(cmd, composite_, width_, bandRows);
+        vk::timerMark(timer_, cmd, "composite");
     }
 
     // The work list exists (also after a failed allocation) and holds at
@@ -524,9 +658,11 @@ private:
                          vk::MemoryUse::Device);
     }
 
-    // One item count per setup range and band, read back after the frame.
+    // One item count per setup range and band, and again per transparent
+    // layer (its peel pass), read back after the frame.
     void growRangeCounts() {
-        const std::size_t bytes = std::max<std::size_t>(ranges_.size() * bandCount(), 1) * sizeof(std::uint32_t);
+        const std::size_t bytes =
+            std::max<std::size_t>((1 + kMaxTransparentLayers) * ranges_.size() * bandCount(), 1) * sizeof(std::uint32_t);
         if (rangeCounts_.size >= bytes) return;
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(rangeCounts_, ctx_);
@@ -551,6 +687,10 @@ private:
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileList] = &tileList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
+            // Transparency's buffers, or the visibility buffer in their place until a frame needs them.
+            b[kBindingAccum] = accum_.buffer ? &accum_ : &visibility_;
+            b[kBindingLayerKeys] = layerKeys_.buffer ? &layerKeys_ : &visibility_;
+            b[kBindingPrevKeys] = prevKeys_.buffer ? &prevKeys_ : &visibility_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -559,15 +699,19 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_, &tileFlags_, &tileList_})
+                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &accum_, &layerKeys_, &prevKeys_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
-        for (auto& byLighting : passes_)
-            for (ModelPasses& m : byLighting)
-                for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1]})
-                    vk::destroyProgram(*p, ctx_);
-        for (vk::Program* p : {&args_, &raster_, &rasterClipped_, &tiles_, &background_}) vk::destroyProgram(*p, ctx_);
+        for (auto& byModel : passes_)
+            for (auto& byLighting : byModel)
+                for (ModelPasses& m : byLighting)
+                    for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.layer[0],
+                                           &m.layer[1], &m.peelSetup, &m.peelClip})
+                        vk::destroyProgram(*p, ctx_);
+        for (vk::Program* p :
+             {&args_, &raster_, &rasterClipped_, &tiles_, &background_, &rasterPeel_, &rasterPeelClipped_, &composite_})
+            vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
         if (pool_) vkDestroyCommandPool(ctx_.device, pool_, nullptr);
@@ -578,9 +722,9 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program args_, raster_, rasterClipped_, tiles_, background_;
+    vk::Program args_, raster_, rasterClipped_, tiles_, background_, rasterPeel_, rasterPeelClipped_, composite_;
     FastPhongPass fastPhong_;
-    ModelPasses passes_[kFrameModelAny + 1][kLightingAll + 1]; // by frame model and lighting features
+    ModelPasses passes_[2][kFrameModelAny + 1][kLightingAll + 1]; // by transparency, frame model, lighting features
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
@@ -588,6 +732,7 @@ private:
     vk::Buffer clipList_;      // uint per triangle of the longest setup range
     vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
     vk::Buffer tileFlags_, tileList_; // uint per 16x16 tile of a band: covered, and the covered tiles' list
+    vk::Buffer accum_, layerKeys_, prevKeys_; // transparency, per pixel of a band (once a frame has it)
     vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)

@@ -153,6 +153,7 @@ Geometry build(const Scene& scene, std::span<const Mesh* const> meshes) {
             if (o.ks) item.material.ks = *o.ks;
             if (o.shininess) item.material.shininess = *o.shininess;
             if (o.specular) item.material.specular = *o.specular;
+            if (o.transparency) item.material.transparency = *o.transparency;
             item.shading = object.shading.value_or(scene.shading);
             if (g.triangles.size() + part.triangles.size() > kMaxIndex)
                 throw InputError(name + ": too many triangles in the scene");

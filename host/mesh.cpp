@@ -108,6 +108,10 @@ std::optional<Material> meshMaterial(const aiScene& scene, unsigned index) {
     float shininess = 0.0f;
     if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) && shininess >= 0.0f)
         out.shininess = shininess;
+    // MTL's d (opacity) and Tr (1 - d): assimp gives both as the opacity.
+    float opacity = 1.0f;
+    if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && opacity >= 0.0f && opacity <= 1.0f)
+        out.transparency = 1.0f - opacity;
     return out;
 }
 

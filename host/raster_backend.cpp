@@ -22,7 +22,9 @@
 #include "draw.frag.h"
 #include "draw.vert.h"
 #include "facets.comp.h"
+#include "peel.frag.h"
 #include "pull.vert.h"
+#include "shade.comp.h"
 
 namespace vkshade {
 namespace {
@@ -49,6 +51,8 @@ constexpr VkShaderStageFlags kStages =
 
 // Bytes per pixel: colour attachment (16), depth attachment (4), readback buffer (16).
 constexpr std::size_t kBytesPerPixel = 16 + 4 + 16;
+// And with transparency: the accumulation image and its copy (16 each), two layers of keys (8 each).
+constexpr std::size_t kTransparencyBytesPerPixel = 16 + 16 + 8 + 8;
 
 // gl_VertexIndex is a signed 32-bit int: at most this many triangles per draw
 // (a cap on the batch size).
@@ -116,29 +120,25 @@ void requireFormat(const vk::Context& ctx, VkFormat format, VkFormatFeatureFlags
                                  ctx.properties.deviceName + "'");
 }
 
-// Colour (cleared to the background, then copied out) and depth (cleared to 1,
-// never stored). The external dependencies order the clears after the previous
-// frame's attachment writes and copy, and the copy after this frame's writes;
-// the colour image ends in TRANSFER_SRC_OPTIMAL for the copy.
-VkRenderPass createRenderPass(const vk::Context& ctx) {
-    VkAttachmentDescription attachments[2] = {};
-    attachments[0].format = kColorFormat;
-    attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
-    attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    attachments[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    attachments[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    attachments[1].format = kDepthFormat;
-    attachments[1].samples = VK_SAMPLE_COUNT_1_BIT;
-    attachments[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+// One single-sample attachment without stencil.
+VkAttachmentDescription attachment(VkFormat format, VkAttachmentLoadOp load, VkAttachmentStoreOp store,
+                                   VkImageLayout initial, VkImageLayout final) {
+    VkAttachmentDescription a = {};
+    a.format = format;
+    a.samples = VK_SAMPLE_COUNT_1_BIT;
+    a.loadOp = load;
+    a.storeOp = store;
+    a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    a.initialLayout = initial;
+    a.finalLayout = final;
+    return a;
+}
 
+// A render pass of one subpass: attachment 0 the colour, 1 the depth, with
+// the external dependencies before (deps[0]) and after (deps[1]) it.
+VkRenderPass createRenderPass(const vk::Context& ctx, const VkAttachmentDescription (&attachments)[2],
+                              const VkSubpassDependency (&deps)[2]) {
     VkAttachmentReference colorRef = {0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
     VkAttachmentReference depthRef = {1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
     VkSubpassDescription subpass = {};
@@ -146,7 +146,30 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     subpass.colorAttachmentCount = 1;
     subpass.pColorAttachments = &colorRef;
     subpass.pDepthStencilAttachment = &depthRef;
+    VkRenderPassCreateInfo info = {VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    info.attachmentCount = 2;
+    info.pAttachments = attachments;
+    info.subpassCount = 1;
+    info.pSubpasses = &subpass;
+    info.dependencyCount = 2;
+    info.pDependencies = deps;
+    VkRenderPass pass;
+    VK_CHECK(vkCreateRenderPass(ctx.device, &info, nullptr, &pass));
+    return pass;
+}
 
+// Colour (cleared to the background, then copied out) and depth (cleared to
+// 1, stored only for transparency's layers: keepDepth). The external
+// dependencies order the clears after the previous frame's attachment writes
+// and copy, and the copy after this frame's writes; the colour image ends in
+// TRANSFER_SRC_OPTIMAL for the copy.
+VkRenderPass createOpaqueRenderPass(const vk::Context& ctx, bool keepDepth) {
+    const VkAttachmentDescription attachments[2] = {
+        attachment(kColorFormat, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE, VK_IMAGE_LAYOUT_UNDEFINED,
+                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL),
+        attachment(kDepthFormat, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                   keepDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                   VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL)};
     const VkPipelineStageFlags attachmentStages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
                                                   VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                                                   VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
@@ -166,38 +189,69 @@ VkRenderPass createRenderPass(const vk::Context& ctx) {
     deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
     deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
     deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-
-    VkRenderPassCreateInfo info = {VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-    info.attachmentCount = 2;
-    info.pAttachments = attachments;
-    info.subpassCount = 1;
-    info.pSubpasses = &subpass;
-    info.dependencyCount = 2;
-    info.pDependencies = deps;
-    VkRenderPass pass;
-    VK_CHECK(vkCreateRenderPass(ctx.device, &info, nullptr, &pass));
-    return pass;
+    return createRenderPass(ctx, attachments, deps);
 }
 
-// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5 and 6) and its cull mode.
+// The render pass of transparency's peel and layer draws: the accumulation
+// (cleared to 0 by the first layer's peel draw: clearAccum; kept after) and
+// the opaque pass's depth, loaded and kept. The external dependencies are
+// broad: every pass before may have written the attachments or the key
+// buffers (fragment atomics, fills, copies).
+VkRenderPass createPeelRenderPass(const vk::Context& ctx, bool clearAccum) {
+    const VkAttachmentDescription attachments[2] = {
+        attachment(kColorFormat, clearAccum ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD,
+                   VK_ATTACHMENT_STORE_OP_STORE,
+                   clearAccum ? VK_IMAGE_LAYOUT_UNDEFINED : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
+        attachment(kDepthFormat, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_STORE,
+                   VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL)};
+    const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                        VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                                        VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+    const VkAccessFlags access = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT |
+                                 VK_ACCESS_SHADER_WRITE_BIT;
+    VkSubpassDependency deps[2] = {};
+    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    deps[0].dstSubpass = 0;
+    deps[0].srcStageMask = stages | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    deps[0].srcAccessMask = access | VK_ACCESS_TRANSFER_WRITE_BIT;
+    deps[0].dstStageMask = stages;
+    deps[0].dstAccessMask = access;
+    deps[1].srcSubpass = 0;
+    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    deps[1].srcStageMask = stages;
+    deps[1].srcAccessMask = access;
+    deps[1].dstStageMask = stages | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    deps[1].dstAccessMask = access | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    return createRenderPass(ctx, attachments, deps);
+}
+
+// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5, 6 and 7) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
     VkBool32 storageLights = VK_FALSE;
     std::uint32_t lighting = kLightingAll; // kLighting* features
     VkBool32 wireframe = VK_FALSE;
+    std::uint32_t layerPass = 0; // draw.h's kOpaqueDraw, kPeelDraw, kLayerDraw
     Cull cull = Cull::None;
     std::size_t index() const {
-        return ((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
+        return (((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
+                    3 +
+                layerPass) *
                    2 +
                (cull == Cull::Back);
     }
 };
-constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 2;
+constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 3 * 2;
+constexpr std::uint32_t kOpaqueDraw = 0, kPeelDraw = 1, kLayerDraw = 2;
 
 // draw.h's kPulled: the draw is not indexed and pull.vert fetches its corners.
 bool pulledDraw(const DrawKey& key) {
-    return (key.model == kShadingTriangles || key.model == kShadingPhongFast || key.wireframe) &&
+    return (key.model == kShadingTriangles || key.model == kShadingPhongFast || key.wireframe ||
+            key.layerPass != kOpaqueDraw) &&
            key.model != kShadingFlat;
 }
 
@@ -207,13 +261,16 @@ bool pulledDraw(const DrawKey& key) {
 // the key's cull mode with counter-clockwise front faces (the projection
 // flips y, so a facet the viewer sees counter-clockwise has positive Vulkan
 // area), one sample, depth test LESS with writes (equal depth keeps the first
-// triangle; depth 1 fails against the clear value 1), no blending. Viewport
-// and scissor are dynamic, so one pipeline serves every image size.
+// triangle; depth 1 fails against the clear value 1), no blending. Peel and
+// layer draws test against the opaque depth without writing it; peel draws
+// write no colour, layer draws blend front to back (C += (1 - a) src, a +=
+// (1 - a) src.a). Viewport and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
-    const std::uint32_t constants[5] = {key.model, key.interpolation, key.storageLights, key.lighting, key.wireframe};
-    const VkSpecializationMapEntry entries[5] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}, {6, 16, 4}};
-    VkSpecializationInfo spec = {5, entries, sizeof constants, constants};
+    const std::uint32_t constants[6] = {key.model,     key.interpolation, key.storageLights,
+                                        key.lighting,  key.wireframe,     key.layerPass};
+    const VkSpecializationMapEntry entries[6] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}, {6, 16, 4}, {7, 20, 4}};
+    VkSpecializationInfo spec = {6, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -271,13 +328,20 @@ VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, V
     VkPipelineDepthStencilStateCreateInfo depth = {
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = VK_TRUE;
-    depth.depthWriteEnable = VK_TRUE;
+    depth.depthWriteEnable = key.layerPass == kOpaqueDraw ? VK_TRUE : VK_FALSE;
     depth.depthCompareOp = VK_COMPARE_OP_LESS;
 
     VkPipelineColorBlendAttachmentState blendAttachment = {};
     blendAttachment.blendEnable = VK_FALSE;
     blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    if (key.layerPass == kPeelDraw) blendAttachment.colorWriteMask = 0;
+    if (key.layerPass == kLayerDraw) {
+        blendAttachment.blendEnable = VK_TRUE;
+        blendAttachment.srcColorBlendFactor = blendAttachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA;
+        blendAttachment.dstColorBlendFactor = blendAttachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blendAttachment.colorBlendOp = blendAttachment.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
     VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = 1;
     blend.pAttachments = &blendAttachment;
@@ -346,7 +410,14 @@ class RasterBackend final : public BackendImpl {
             vert_ = vk::createShaderModule(ctx, kSpv_draw_vert);
             pull_ = vk::createShaderModule(ctx, kSpv_pull_vert);
             frag_ = vk::createShaderModule(ctx, kSpv_draw_frag);
-            renderPass_ = createRenderPass(ctx);
+            renderPass_ = createOpaqueRenderPass(ctx, false);
+            renderPassKeep_ = createOpaqueRenderPass(ctx, true);
+            peelFirst_ = createPeelRenderPass(ctx, true);
+            peelPass_ = createPeelRenderPass(ctx, false);
+            peelFrag_ = vk::createShaderModule(ctx, kSpv_peel_frag);
+            // The composite of transparency's layers over the opaque colour (shade.comp, constants 2-6).
+            const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
+            vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, composite);
             vk::createTimer(timer_, ctx, 8);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -372,7 +443,17 @@ class RasterBackend final : public BackendImpl {
     }
 
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
-        checkImageSize(ctx_, f.width, f.height, kBytesPerPixel);
+        const bool transparent = hasTransparency(f);
+        if (transparent && !ctx_.fragmentStores)
+            throw RenderError(std::string("transparency in the raster backend needs the Vulkan feature "
+                                          "fragmentStoresAndAtomics, which the device '") +
+                              ctx_.properties.deviceName + "' lacks");
+        checkImageSize(ctx_, f.width, f.height, kBytesPerPixel + (transparent ? kTransparencyBytesPerPixel : 0));
+        if (transparent && std::uint64_t(f.width) * std::uint64_t(f.height) * 16 > maxStorageBufferBytes(ctx_))
+            throw InputError("image size " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                             " with transparency is beyond the raster backend's limit of " +
+                             std::to_string(maxStorageBufferBytes(ctx_) / 16) +
+                             " pixels (its colour is one storage buffer)");
         const VkPhysicalDeviceLimits& limits = ctx_.properties.limits;
         if (std::uint32_t(f.width) > limits.maxFramebufferWidth ||
             std::uint32_t(f.height) > limits.maxFramebufferHeight)
@@ -381,6 +462,7 @@ class RasterBackend final : public BackendImpl {
                              std::to_string(limits.maxFramebufferWidth) + "x" +
                              std::to_string(limits.maxFramebufferHeight));
         resizeFrame(std::uint32_t(f.width), std::uint32_t(f.height));
+        if (transparent) ensureTransparency();
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         setLights(f);
         createFlatStreams(f);
@@ -408,24 +490,147 @@ class RasterBackend final : public BackendImpl {
         stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
                                   frame_.size + lights_.size + uniformLights_.size;
         for (const vk::Buffer& s : flat_) stats.intermediateBytes += s.size;
-        stats.intermediateBytes += fastPhong_.buffer.size;
+        stats.intermediateBytes += fastPhong_.buffer.size + accum_.bytes + accumCopy_.size + layerKeys_.size +
+                                   prevKeys_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return pixels_;
     }
 
   private:
     static bool isFlat(const FrameParams& f, const DrawRun& run) { return f.shading[run.item] == Shading::Flat; }
+    static bool isTransparent(const FrameParams& f, const DrawRun& run) {
+        return f.materials[run.item].transparency > 0.0f;
+    }
 
-    DrawKey keyFor(const FrameParams& f, const DrawRun& run) const {
+    // A run's pipeline for the opaque pass or a layer draw; a peel draw's
+    // needs only the depth and the triangle (constant model, pulled), but
+    // takes the same vertex path as its layer draw (flat: the stream), so
+    // that both give each fragment the same depth.
+    DrawKey keyFor(const FrameParams& f, const DrawRun& run, std::uint32_t layerPass = kOpaqueDraw) const {
         DrawKey k;
+        k.layerPass = layerPass;
+        k.cull = f.cull;
+        if (layerPass == kPeelDraw) {
+            k.model = isFlat(f, run) ? kShadingFlat : kShadingConstant;
+            k.lighting = 0;
+            return k;
+        }
         k.model = std::uint32_t(f.shading[run.item]);
         k.interpolation = f.interpolation == Interpolation::Perspective ? kInterpolationPerspective
                                                                          : kInterpolationScreen;
         k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
         k.lighting = lightingFeatures(f);
         k.wireframe = f.wireframe ? VK_TRUE : VK_FALSE;
-        k.cull = f.cull;
         return k;
+    }
+
+    // Which runs a pass draws.
+    enum RunFilter { kEveryRun, kSkipTransparent, kTransparentOnly };
+
+    // One draw per run, runs and batches in order: primitive order is
+    // triangle order (the depth tie-break). Indexed runs draw indices
+    // 3 first .. 3 (first + count) - 1; flat and pulled runs the same vertices.
+    // layerFlags: DrawPushGpu::triangle.y (kFirstLayer for the first peel draw).
+    void drawRuns(VkCommandBuffer cmd, const FrameParams& f, const std::vector<ItemGpu>& items, RunFilter filter,
+                  std::uint32_t layerPass, std::uint32_t layerFlags) {
+        VkViewport viewport = {0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
+        VkRect2D scissor = {{0, 0}, {width_, height_}};
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        VkPipeline bound = VK_NULL_HANDLE;
+        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
+            const GpuBatch& batch = geometry_.batches[b];
+            if (batch.triangleCount == 0) continue;
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.sets[b], 0,
+                                    nullptr);
+            vkCmdBindIndexBuffer(cmd, batch.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+            int vertexInput = -1; // 0: positions and normals, 1: flat stream, 2: none (pulled)
+            for (const DrawRun& run : batch.runs) {
+                if (filter != kEveryRun && isTransparent(f, run) != (filter == kTransparentOnly)) continue;
+                const DrawKey key = keyFor(f, run, layerPass);
+                VkPipeline pipeline = pipelines_[key.index()];
+                if (pipeline != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+                bound = pipeline;
+                const int input = pulledDraw(key) ? 2 : isFlat(f, run) ? 1 : 0;
+                if (input != vertexInput && input != 2) {
+                    VkBuffer buffers[2] = {batch.positions.buffer, batch.normals.buffer};
+                    if (input == 1) buffers[0] = flat_[b].buffer;
+                    VkDeviceSize offsets[2] = {0, 0};
+                    vkCmdBindVertexBuffers(cmd, 0, input == 1 ? 1 : 2, buffers, offsets);
+                    vertexInput = input;
+                }
+                DrawPushGpu push = {items[run.item], glm::uvec4(batch.firstTriangle, layerFlags, 0, 0)};
+                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+                if (input != 0)
+                    vkCmdDraw(cmd, 3 * run.count, 1, 3 * run.first, 0);
+                else
+                    vkCmdDrawIndexed(cmd, 3 * run.count, 1, 3 * run.first, 0, 0);
+            }
+        }
+    }
+
+    // Depth peeling (docs/scene-format.md, "Transparency"), after the opaque
+    // pass and its copy into pixels_: kMaxTransparentLayers times, a peel
+    // draw of the transparent runs finds each pixel's nearest fragment in
+    // front of the opaque depth and behind the last layer (fragment atomics
+    // into layerKeys_), and a layer draw blends that fragment into the
+    // accumulation; then a compute pass puts the accumulation over pixels_.
+    void recordTransparency(VkCommandBuffer cmd, const FrameParams& f, const std::vector<ItemGpu>& items) {
+        const VkPipelineStageFlags fragment = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+        for (std::uint32_t k = 0; k < kMaxTransparentLayers; ++k) {
+            memoryBarrier(cmd, fragment | VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
+            if (k > 0) { // this layer peels past the last one
+                VkBufferCopy copy = {0, 0, layerKeys_.size};
+                vkCmdCopyBuffer(cmd, layerKeys_.buffer, prevKeys_.buffer, 1, &copy);
+                memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT,
+                              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+            }
+            vkCmdFillBuffer(cmd, layerKeys_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu); // no fragment yet
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, fragment,
+                          VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+            VkClearValue clears[2] = {};
+            VkRenderPassBeginInfo begin = {VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+            begin.renderPass = k == 0 ? peelFirst_ : peelPass_;
+            begin.framebuffer = peelFramebuffer_;
+            begin.renderArea = {{0, 0}, {width_, height_}};
+            begin.clearValueCount = 2;
+            begin.pClearValues = clears; // the accumulation starts at 0: nothing in front, all transmitted
+            vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+            drawRuns(cmd, f, items, kTransparentOnly, kPeelDraw, k == 0 ? kFirstLayer : 0u);
+            vkCmdEndRenderPass(cmd);
+            vk::timerMark(timer_, cmd, "peel");
+            begin.renderPass = peelPass_;
+            vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+            drawRuns(cmd, f, items, kTransparentOnly, kLayerDraw, 0);
+            vkCmdEndRenderPass(cmd);
+            vk::timerMark(timer_, cmd, "layer");
+        }
+        // The accumulation into its buffer, then over the opaque colour (shade.comp's composite).
+        VkImageMemoryBarrier toCopy = {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+        toCopy.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        toCopy.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        toCopy.oldLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        toCopy.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        toCopy.srcQueueFamilyIndex = toCopy.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        toCopy.image = accum_.image;
+        toCopy.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
+                             nullptr, 0, nullptr, 1, &toCopy);
+        VkBufferImageCopy region = {};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {width_, height_, 1};
+        vkCmdCopyImageToBuffer(cmd, accum_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, accumCopy_.buffer, 1, &region);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, composite_.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[0], 0, nullptr);
+        PassPush push = {0, 0, 0, 0, 0, 0, height_};
+        vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
+        vk::dispatch2D(cmd, composite_, width_, height_);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+        vk::timerMark(timer_, cmd, "composite");
     }
 
     void record(VkCommandBuffer cmd, const FrameParams& f, const std::vector<ItemGpu>& items) {
@@ -467,48 +672,14 @@ class RasterBackend final : public BackendImpl {
         clears[0].color = {{f.background.r, f.background.g, f.background.b, 1.0f}};
         clears[1].depthStencil = {1.0f, 0};
         VkRenderPassBeginInfo begin = {VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-        begin.renderPass = renderPass_;
+        const bool transparent = hasTransparency(f);
+        begin.renderPass = transparent ? renderPassKeep_ : renderPass_; // the layers test against its depth
         begin.framebuffer = framebuffer_;
         begin.renderArea = {{0, 0}, {width_, height_}};
         begin.clearValueCount = 2;
         begin.pClearValues = clears;
         vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
-        VkViewport viewport = {0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
-        VkRect2D scissor = {{0, 0}, {width_, height_}};
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
-        // One draw per run, runs and batches in order: primitive order is
-        // triangle order (the depth tie-break). Indexed runs draw indices
-        // 3 first .. 3 (first + count) - 1; flat and pulled runs the same vertices.
-        VkPipeline bound = VK_NULL_HANDLE;
-        for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
-            const GpuBatch& batch = geometry_.batches[b];
-            if (batch.triangleCount == 0) continue;
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.layout, 0, 1, &layout_.sets[b], 0,
-                                    nullptr);
-            vkCmdBindIndexBuffer(cmd, batch.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-            int vertexInput = -1; // 0: positions and normals, 1: flat stream, 2: none (pulled)
-            for (const DrawRun& run : batch.runs) {
-                const DrawKey key = keyFor(f, run);
-                VkPipeline pipeline = pipelines_[key.index()];
-                if (pipeline != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-                bound = pipeline;
-                const int input = pulledDraw(key) ? 2 : isFlat(f, run) ? 1 : 0;
-                if (input != vertexInput && input != 2) {
-                    VkBuffer buffers[2] = {batch.positions.buffer, batch.normals.buffer};
-                    if (input == 1) buffers[0] = flat_[b].buffer;
-                    VkDeviceSize offsets[2] = {0, 0};
-                    vkCmdBindVertexBuffers(cmd, 0, input == 1 ? 1 : 2, buffers, offsets);
-                    vertexInput = input;
-                }
-                DrawPushGpu push = {items[run.item], glm::uvec4(batch.firstTriangle, 0, 0, 0)};
-                vkCmdPushConstants(cmd, layout_.layout, kStages, 0, sizeof push, &push);
-                if (input != 0)
-                    vkCmdDraw(cmd, 3 * run.count, 1, 3 * run.first, 0);
-                else
-                    vkCmdDrawIndexed(cmd, 3 * run.count, 1, 3 * run.first, 0, 0);
-            }
-        }
+        drawRuns(cmd, f, items, transparent ? kSkipTransparent : kEveryRun, kOpaqueDraw, 0);
         vkCmdEndRenderPass(cmd);
         vk::timerMark(timer_, cmd, "draw");
 
@@ -518,21 +689,28 @@ class RasterBackend final : public BackendImpl {
         region.imageExtent = {width_, height_, 1};
         vkCmdCopyImageToBuffer(cmd, color_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pixels_.buffer, 1,
                                &region);
+        vk::timerMark(timer_, cmd, "copy");
+        if (transparent) recordTransparency(cmd, f, items);
         // Results are read by copies (staging) or by the host (mapped memory).
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT,
                       VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                       VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
-        vk::timerMark(timer_, cmd, "copy");
     }
 
     // Creates the pipelines this frame's runs use (once each, kept for later frames).
     void prepareDrawPipelines(const FrameParams& f) {
+        const bool transparent = hasTransparency(f);
         for (const GpuBatch& batch : geometry_.batches)
-            for (const DrawRun& run : batch.runs) {
-                DrawKey key = keyFor(f, run);
-                VkPipeline& p = pipelines_[key.index()];
-                if (!p) p = createDrawPipeline(ctx_, layout_.layout, renderPass_, pulledDraw(key) ? pull_ : vert_, frag_, key);
-            }
+            for (const DrawRun& run : batch.runs)
+                for (std::uint32_t pass : {kOpaqueDraw, kPeelDraw, kLayerDraw}) {
+                    if ((pass != kOpaqueDraw) != (transparent && isTransparent(f, run))) continue;
+                    DrawKey key = keyFor(f, run, pass);
+                    VkPipeline& p = pipelines_[key.index()];
+                    if (p) continue;
+                    p = createDrawPipeline(ctx_, layout_.layout, pass == kOpaqueDraw ? renderPass_ : peelPass_,
+                                           pulledDraw(key) ? pull_ : vert_, pass == kPeelDraw ? peelFrag_ : frag_, key);
+                }
     }
 
     // The flat stream of every batch with a flat run this frame (kept for later frames).
@@ -564,28 +742,65 @@ class RasterBackend final : public BackendImpl {
                          VK_IMAGE_ASPECT_COLOR_BIT, width, height);
         createAttachment(depth_, ctx_, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                          VK_IMAGE_ASPECT_DEPTH_BIT, width, height);
+        // A storage buffer too: transparency's composite writes it.
         vk::createBuffer(pixels_, ctx_, VkDeviceSize(width) * height * sizeof(glm::vec4),
-                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Device);
-        VkImageView views[2] = {color_.view, depth_.view};
+                         VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        framebuffer_ = createFramebuffer(renderPass_, color_.view, width, height);
+        width_ = width;
+        height_ = height;
+    }
+
+    // A framebuffer of a colour view and the depth attachment.
+    VkFramebuffer createFramebuffer(VkRenderPass pass, VkImageView colour, std::uint32_t width, std::uint32_t height) {
+        VkImageView views[2] = {colour, depth_.view};
         VkFramebufferCreateInfo info = {VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-        info.renderPass = renderPass_;
+        info.renderPass = pass;
         info.attachmentCount = 2;
         info.pAttachments = views;
         info.width = width;
         info.height = height;
         info.layers = 1;
-        VK_CHECK(vkCreateFramebuffer(ctx_.device, &info, nullptr, &framebuffer_));
-        width_ = width;
-        height_ = height;
+        VkFramebuffer framebuffer;
+        VK_CHECK(vkCreateFramebuffer(ctx_.device, &info, nullptr, &framebuffer));
+        return framebuffer;
     }
 
     void destroyFrame() {
+        destroyTransparency();
         if (framebuffer_) vkDestroyFramebuffer(ctx_.device, framebuffer_, nullptr);
         framebuffer_ = VK_NULL_HANDLE;
         destroyAttachment(color_, ctx_);
         destroyAttachment(depth_, ctx_);
         vk::destroyBuffer(pixels_, ctx_);
         width_ = height_ = 0;
+    }
+
+    // Transparency's accumulation image (and its buffer copy), framebuffer and
+    // key buffers, at the frame's size, made the first time a frame needs them.
+    void ensureTransparency() {
+        if (peelFramebuffer_) return;
+        descriptorsDirty_ = true;
+        try {
+            createAttachment(accum_, ctx_, kColorFormat,
+                             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                             VK_IMAGE_ASPECT_COLOR_BIT, width_, height_);
+            const VkDeviceSize pixels = VkDeviceSize(width_) * height_;
+            vk::createBuffer(accumCopy_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            vk::createBuffer(layerKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            vk::createBuffer(prevKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+            peelFramebuffer_ = createFramebuffer(peelPass_, accum_.view, width_, height_);
+        } catch (...) {
+            destroyTransparency();
+            throw;
+        }
+    }
+
+    void destroyTransparency() {
+        if (peelFramebuffer_) vkDestroyFramebuffer(ctx_.device, peelFramebuffer_, nullptr);
+        peelFramebuffer_ = VK_NULL_HANDLE;
+        destroyAttachment(accum_, ctx_);
+        for (vk::Buffer* b : {&accumCopy_, &layerKeys_, &prevKeys_}) vk::destroyBuffer(*b, ctx_);
+        descriptorsDirty_ = true;
     }
 
     // Lights: all of them in the storage buffer (the facet pass, and the
@@ -610,6 +825,12 @@ class RasterBackend final : public BackendImpl {
             b[kBindingFaceColor] = flat_[s].buffer ? &flat_[s] : &batch.triangles;
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
+            if (peelFramebuffer_) { // transparency's buffers; the composite writes pixels_
+                b[kBindingAccum] = &accumCopy_;
+                b[kBindingLayerKeys] = &layerKeys_;
+                b[kBindingPrevKeys] = &prevKeys_;
+                b[kBindingColor] = &pixels_;
+            }
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -627,7 +848,12 @@ class RasterBackend final : public BackendImpl {
             if (p) vkDestroyPipeline(ctx_.device, p, nullptr);
             p = VK_NULL_HANDLE;
         }
-        if (renderPass_) vkDestroyRenderPass(ctx_.device, renderPass_, nullptr);
+        for (VkRenderPass p : {renderPass_, renderPassKeep_, peelFirst_, peelPass_})
+            if (p) vkDestroyRenderPass(ctx_.device, p, nullptr);
+        renderPassKeep_ = peelFirst_ = peelPass_ = VK_NULL_HANDLE;
+        if (peelFrag_) vkDestroyShaderModule(ctx_.device, peelFrag_, nullptr);
+        peelFrag_ = VK_NULL_HANDLE;
+        vk::destroyProgram(composite_, ctx_);
         if (vert_) vkDestroyShaderModule(ctx_.device, vert_, nullptr);
         if (pull_) vkDestroyShaderModule(ctx_.device, pull_, nullptr);
         if (frag_) vkDestroyShaderModule(ctx_.device, frag_, nullptr);
@@ -648,6 +874,14 @@ class RasterBackend final : public BackendImpl {
     FastPhongPass fastPhong_;
     VkShaderModule vert_ = VK_NULL_HANDLE, pull_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
     VkRenderPass renderPass_ = VK_NULL_HANDLE;
+    // Transparency: the opaque pass keeping its depth, the peel and layer
+    // draws' pass (the first clears the accumulation), peel.frag, the composite.
+    VkRenderPass renderPassKeep_ = VK_NULL_HANDLE, peelFirst_ = VK_NULL_HANDLE, peelPass_ = VK_NULL_HANDLE;
+    VkShaderModule peelFrag_ = VK_NULL_HANDLE;
+    vk::Program composite_;
+    VkFramebuffer peelFramebuffer_ = VK_NULL_HANDLE; // accumulation and depth, once a frame has transparency
+    Attachment accum_;
+    vk::Buffer accumCopy_, layerKeys_, prevKeys_;
     VkPipeline pipelines_[kDrawKeys] = {}; // by DrawKey::index(); created on first use
     VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
     Attachment color_, depth_;

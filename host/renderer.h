@@ -52,7 +52,8 @@ std::optional<Backend> parseBackend(std::string_view s);
 // An application's Vulkan device for vkshade to render on (borrowed, never
 // destroyed). The device must be Vulkan 1.2 with the features shaderInt64 and
 // shaderBufferInt64Atomics enabled, and queueFamily must support compute (and
-// graphics for Backend::Raster).
+// graphics for Backend::Raster). Backend::Raster draws transparent materials
+// with fragment-shader atomics: enable fragmentStoresAndAtomics for them.
 struct ExternalDevice {
     VkInstance instance = VK_NULL_HANDLE;
     VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;

@@ -497,7 +497,7 @@ class SceneReader {
 
     MaterialOverride readMaterial(const Json& v, const Pointer& p) const {
         expectObject(v, p);
-        checkKeys(v, p, {"ka", "kd", "ks", "shininess", "specular"});
+        checkKeys(v, p, {"ka", "kd", "ks", "shininess", "specular", "transparency"});
         MaterialOverride m;
         if (const Json* a = find(v, "ka")) m.ka = nonNegative(*a, p / "ka");
         if (const Json* a = find(v, "kd")) m.kd = nonNegative(*a, p / "kd");
@@ -505,6 +505,11 @@ class SceneReader {
         if (const Json* a = find(v, "shininess"))
             m.shininess = static_cast<float>(numberAtLeast(*a, p / "shininess", 0.0));
         if (const Json* a = find(v, "specular")) m.specular = choice(*a, p / "specular", kSpecularNames);
+        if (const Json* a = find(v, "transparency")) {
+            double kt = number(*a, p / "transparency");
+            if (!(kt >= 0.0 && kt <= 1.0)) fail(p / "transparency", "must be between 0 and 1, got " + a->dump());
+            m.transparency = static_cast<float>(kt);
+        }
         return m;
     }
 

@@ -52,6 +52,9 @@ struct Material {
     glm::vec3 ks{0.5f};
     float shininess = 32.0f;
     Specular specular = Specular::Phong;
+    // kt in [0, 1]: the pixel is (1 - kt) this surface + kt what lies behind
+    // it (docs/scene-format.md, "Transparency"); 0 is opaque.
+    float transparency = 0.0f;
 };
 
 // A scene's material block overrides the mesh's own material field by field.
@@ -59,6 +62,7 @@ struct MaterialOverride {
     std::optional<glm::vec3> ka, kd, ks;
     std::optional<float> shininess;
     std::optional<Specular> specular;
+    std::optional<float> transparency;
 };
 
 struct Transform {

@@ -11,4 +11,5 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   draw.vert
   pull.vert
   draw.frag
+  peel.frag
 )

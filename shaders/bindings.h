@@ -29,6 +29,9 @@ layout(set = 0, binding = kBindingFastPhong, std430) buffer FastPhong {
     FastPhongCounts counts;
     uint exact[]; // bit g % 32 of word g / 32: triangle g falls back to exact Phong
 } fastPhong;
+layout(set = 0, binding = kBindingAccum, std430) buffer Accum { vec4 accum[]; };
+layout(set = 0, binding = kBindingLayerKeys, std430) buffer LayerKeys { uint64_t layerKeys[]; };
+layout(set = 0, binding = kBindingPrevKeys, std430) buffer PrevKeys { uint64_t prevKeys[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {
@@ -52,6 +55,17 @@ layout(constant_id = 2) const uint kFrameModel = kFrameModelAny;
 // to the clip pass, so that it carries none of the clipping code; true in
 // the clip pass and in every pass that re-derives a triangle's setup.
 layout(constant_id = 3) const bool kClipping = true;
+
+// Specialization constant 8, in the setup, clip and raster passes: every
+// triangle (a frame without transparency); the opaque ones only (kt = 0);
+// or a peel pass over the transparent ones (kt > 0), which finds each
+// pixel's nearest fragment behind the last layer (raster.h's rasterizeRect).
+layout(constant_id = 8) const uint kTriangles = kEveryTriangle;
+
+// Whether the setup pass takes a triangle of this draw item.
+bool takesTriangle(ItemGpu m) {
+    return kTriangles == kEveryTriangle || (m.kd.w > 0.0) == (kTriangles == kPeelTriangles);
+}
 
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {

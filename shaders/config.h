@@ -106,7 +106,23 @@ VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles
 // Fast Phong (fastphong.comp): phong-fast triangles and fallbacks counted,
 // then one bit per triangle of the geometry (global index): exact Phong.
 VKSHADE_CONST(uint, kBindingFastPhong, 16u);
-VKSHADE_CONST(uint, kBindingCount, 17u);
+// Transparency by depth peeling (docs/scene-format.md, "Transparency"), per
+// pixel of the band: the layers composited so far (xyz: colour C, w: 1 - T
+// for the transmittance T left), this layer's visibility key, the last one's.
+VKSHADE_CONST(uint, kBindingAccum, 17u);
+VKSHADE_CONST(uint, kBindingLayerKeys, 18u);
+VKSHADE_CONST(uint, kBindingPrevKeys, 19u);
+VKSHADE_CONST(uint, kBindingCount, 20u);
+// Transparent surfaces composited in front of the opaque one, nearest first;
+// those beyond are left out.
+VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);
+// Which triangles the setup, clip and raster passes take (their
+// specialization constant 8, bindings.h).
+VKSHADE_CONST(uint, kEveryTriangle, 0u);
+VKSHADE_CONST(uint, kOpaqueTriangles, 1u);
+VKSHADE_CONST(uint, kPeelTriangles, 2u);
+// Peel pass flag: the first layer (there is no previous one to peel past).
+VKSHADE_CONST(uint, kFirstLayer, 2u);
 // The raster backend's set has the same numbering; it leaves 6, 8-12, 14 and
 // 15 unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
 
@@ -116,6 +132,12 @@ VKSHADE_CONST(uint, kBindingCount, 17u);
 VKSHADE_CONST(uint, kShadeEveryPixel, 0u);
 VKSHADE_CONST(uint, kShadeBackgroundOnly, 1u);
 VKSHADE_CONST(uint, kShadeCoveredTiles, 2u);
+// Transparency: shade the pixels of a peeled layer into the accumulation
+// (every pixel of the band), and composite the accumulation over the colour.
+VKSHADE_CONST(uint, kShadeLayer, 3u);
+VKSHADE_CONST(uint, kShadeComposite, 4u);
+// The fast path's layer pass: only the tiles the peel pass flagged.
+VKSHADE_CONST(uint, kShadeLayerTiles, 5u);
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

@@ -24,6 +24,10 @@ vec4 clipPosition(uint vertex) {
 }
 
 void main() {
+    // A layer draw shades the one fragment its peel draw found (the same key).
+    if (kLayerPass == kLayerDraw &&
+        fragmentKey(gl_FragCoord.z, draw.triangle.x + inTriangle) != layerKeys[pixelIndex(gl_FragCoord)])
+        discard;
     vec3 color;
     if (kModel == kShadingConstant) {
         color = draw.item.kd.xyz;
@@ -56,6 +60,11 @@ void main() {
     if (kWireframe) {
         uvec4 t = triangles[inTriangle];
         color = wireframeOverlay(color, clipPosition(t.x), clipPosition(t.y), clipPosition(t.z), gl_FragCoord.xy);
+    }
+    if (kLayerPass == kLayerDraw) { // blended front to back: C += (1 - a) (1 - kt) I, a += (1 - a) (1 - kt)
+        float opacity = 1.0 - draw.item.kd.w;
+        outColor = vec4(opacity * color, opacity);
+        return;
     }
     outColor = vec4(color, 1.0);
 }

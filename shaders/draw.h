@@ -18,6 +18,8 @@
 #ifndef VKSHADE_DRAW_H
 #define VKSHADE_DRAW_H
 
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+
 #include "config.h"
 #include "types.h"
 
@@ -25,11 +27,17 @@ layout(constant_id = 0) const uint kModel = kShadingPhong;              // kShad
 layout(constant_id = 1) const uint kInterpolation = kInterpolationScreen; // kInterpolation*
 // Constant 6: the wireframe overlay (debug.h) over the model.
 layout(constant_id = 6) const bool kWireframe = false;
+// Constant 7: transparency's depth peeling (docs/scene-format.md): an opaque
+// draw, a peel draw (peel.frag: the layer's nearest fragment per pixel), or
+// a layer draw (the fragment the peel found, blended into the accumulation).
+const uint kOpaqueDraw = 0u, kPeelDraw = 1u, kLayerDraw = 2u;
+layout(constant_id = 7) const uint kLayerPass = kOpaqueDraw;
 // The triangles view, fast Phong and the wireframe need each fragment's triangle, which
 // the shared vertices of an indexed draw cannot carry: those draws are not
 // indexed, and pull.vert fetches each corner's vertex through the triangle
 // list (flat draws are not indexed anyway). The host's pulledDraw() agrees.
-const bool kPulled = (kModel == kShadingTriangles || kModel == kShadingPhongFast || kWireframe) && kModel != kShadingFlat;
+const bool kPulled = (kModel == kShadingTriangles || kModel == kShadingPhongFast || kWireframe || kLayerPass != kOpaqueDraw) &&
+                     kModel != kShadingFlat;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform Frame { FrameGpu frame; };
 #include "lights.h" // specialization constant 4
@@ -44,6 +52,26 @@ layout(set = 0, binding = kBindingFastPhong, std430) readonly buffer FastPhong {
     FastPhongCounts counts;
     uint exact[];
 } fastPhong;
+// Transparency: this layer's visibility key per pixel (peel draws take the
+// minimum, layer draws read it) and the last layer's. Only peel.frag writes
+// (defining VKSHADE_PEEL_DRAW): every other stage declares no writable buffer,
+// so the other draws need neither fragmentStoresAndAtomics nor
+// vertexPipelineStoresAndAtomics.
+#ifdef VKSHADE_PEEL_DRAW
+layout(set = 0, binding = kBindingLayerKeys, std430) buffer LayerKeys { uint64_t layerKeys[]; };
+#else
+layout(set = 0, binding = kBindingLayerKeys, std430) readonly buffer LayerKeys { uint64_t layerKeys[]; };
+#endif
+layout(set = 0, binding = kBindingPrevKeys, std430) readonly buffer PrevKeys { uint64_t prevKeys[]; };
+
+// A fragment's visibility key, as the compute backend's (depth bits << 32 | triangle).
+uint64_t fragmentKey(float depth, uint triangle) {
+    return (uint64_t(floatBitsToUint(depth)) << 32) | uint64_t(triangle);
+}
+
+uint pixelIndex(vec4 fragCoord) {
+    return uint(fragCoord.y) * frame.size.x + uint(fragCoord.x);
+}
 
 // Vertex inputs. Indexed draws (constant, Gouraud, Phong): location 0 the
 // world position, location 1 the world normal. Flat draws are not indexed:

@@ -203,7 +203,16 @@ EdgeRow edgeRow(Setup s, int y, int x0) {
 // Depth test of every covered pixel of `rect` against the visibility buffer:
 // the key (depth bits << 32 | triangle) makes the smallest depth win and, on
 // equal depth, the triangle that comes first. Depth >= 1 is not drawn.
+// A peel pass (kTriangles == kPeelTriangles) goes through the same setup,
+// clip and tile work list as the opaque pass (one invocation cannot walk a
+// large triangle: lavapipe 22.3 stops an invocation's loops after about 65K
+// iterations in all, measured as a transparent square cut off after ~30K
+// pixels), and tests against this layer's keys instead, and takes only fragments in front of the opaque surface
+// (depth strictly less) and behind the previous layer (key greater; the
+// first layer, push.flags & kFirstLayer, has none).
 void rasterizeRect(Setup s, uint tri, ivec4 rect) {
+    const bool peel = kTriangles == kPeelTriangles;
+    bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
     for (int y = rect.y; y <= rect.w; ++y) {
         EdgeRow r = edgeRow(s, y, rect.x);
@@ -220,6 +229,14 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
             if (!(z < 1.0)) continue;
             uint bits = floatBitsToUint(z);
             uint index = uint(y - int(push.bandFirst)) * width + uint(x); // band-relative
+            if (peel) {
+                uint64_t key = (uint64_t(bits) << 32) | uint64_t(tri);
+                if (bits >= visibilityWords[2u * index + 1u]) continue; // at or behind the opaque surface
+                if (!firstLayer && key <= prevKeys[index]) continue;    // peeled already
+                if (key < layerKeys[index]) atomicMin(layerKeys[index], key);
+                tileFlags[(uint(y) - push.bandFirst) / kTileSize * frame.size.z + uint(x) / kTileSize] = 1u;
+                continue;
+            }
             // A plain read of the depth word first: values only decrease, so a
             // stale read can only cost an atomic, never skip a winning one.
             if (bits > visibilityWords[2u * index + 1u]) continue;

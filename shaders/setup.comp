@@ -15,6 +15,7 @@ layout(local_size_x_id = 0) in;
 // t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
     uvec4 tri = triangles[t];
+    if (kTriangles != kEveryTriangle && !takesTriangle(items[tri.w])) return; // transparency: the other pass's
     Setup s;
     if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) {
         if (gNeedsClipping) clipList[atomicAdd(counters.clipCount, 1u)] = t; // at most once per triangle

@@ -132,9 +132,10 @@ void main() {
     // tiles: four 8x8 workgroups per tile of the tile list (an indirect
     // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
     uvec2 local = gl_GlobalInvocationID.xy;
-    if (kShadeMode != kShadeEveryPixel) {
+    const bool layer = kShadeMode == kShadeLayer || kShadeMode == kShadeLayerTiles;
+    if (kShadeMode == kShadeBackgroundOnly || kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
-        bool covered = kShadeMode == kShadeCoveredTiles;
+        bool covered = kShadeMode != kShadeBackgroundOnly;
         if (group >= 4u * (covered ? counters.tileCount : counters.emptyTiles.x)) return;
         uint tile = tileList[covered ? group / 4u : push.count - 1u - group / 4u];
         local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize +
@@ -147,8 +148,15 @@ void main() {
         colorOut[index] = vec4(frame.background.xyz, 1.0);
         return;
     }
-    uint64_t key = visibility[index];
+    if (kShadeMode == kShadeComposite) { // the transparent layers over what lies behind them
+        vec4 a = accum[index];
+        colorOut[index] = vec4(a.xyz + (1.0 - a.w) * colorOut[index].xyz, 1.0);
+        return;
+    }
+    // A layer pass shades the transparent surface its peel pass found.
+    uint64_t key = layer ? layerKeys[index] : visibility[index];
     vec3 color = frame.background.xyz;
+    float kt = 0.0;
     // One dispatch per batch: it shades the pixels its triangles won (and, for
     // the first batch, the uncovered ones); the other pixels belong to others.
     uint t = uint(key & 0xffffffffUL) - push.base;
@@ -156,6 +164,7 @@ void main() {
     if (key != ~uint64_t(0)) {
         uvec4 tri = triangles[t];
         ItemGpu m = items[tri.w];
+        kt = m.kd.w;
         uint shading = itemModel(m);
         if (shading == kShadingConstant) {
             color = m.kd.xyz;
@@ -190,6 +199,12 @@ void main() {
         if (kWireframe)
             color = wireframeOverlay(color, vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip,
                                      vec2(pixel) + 0.5);
+    }
+    if (layer) { // front to back: C += T (1 - kt) I, T *= kt
+        vec4 a = accum[index];
+        float T = 1.0 - a.w;
+        accum[index] = vec4(a.xyz + T * (1.0 - kt) * color, 1.0 - T * kt);
+        return;
     }
     colorOut[index] = vec4(color, 1.0);
 }

@@ -36,7 +36,7 @@ struct LightGpu {
 
 struct ItemGpu {
     vec4 ka;
-    vec4 kd;
+    vec4 kd;   // w: transparency kt (0: opaque)
     vec4 ks;   // w: shininess n
     uvec4 info; // x: shading model, y: specular term (kSpecular*)
 };
@@ -44,7 +44,7 @@ struct ItemGpu {
 // The raster backend's push constants of one draw (draw.h).
 struct DrawPushGpu {
     ItemGpu item;
-    uvec4 triangle; // x: global index of the batch's triangle 0 (the triangles view)
+    uvec4 triangle; // x: global index of the batch's triangle 0; y: kFirstLayer (peel draws)
 };
 
 // The head of fast Phong's buffer (binding kBindingFastPhong); the bits follow.

@@ -56,6 +56,8 @@ vkshade_gpu_test(test_lighting test_lighting.cpp)
 vkshade_gpu_test(test_debug_views test_debug_views.cpp)
 # Issue 13's fast Phong (Bishop and Weimer): agreement, error bound, fallback.
 vkshade_gpu_test(test_fast_phong test_fast_phong.cpp)
+# Issue 13's transparency (depth peeling in both backends).
+vkshade_gpu_test(test_transparency test_transparency.cpp)
 # `vkshade bench --quick --json` run by the test itself (VKSHADE_CLI), its records checked.
 vkshade_gpu_test(test_bench test_bench.cpp)
 target_link_libraries(test_bench PRIVATE nlohmann_json::nlohmann_json)

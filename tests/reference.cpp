@@ -7,6 +7,8 @@
 // precision; only the view and projection matrices are shared with the GPU path.
 #include "reference.h"
 
+#include "config.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -416,6 +418,15 @@ std::size_t fastPhongFallbacks(const Scene& scene, const Geometry& geometry) {
 
 Image renderReference(const Scene& scene, const Geometry& geometry) {
     const int width = scene.width, height = scene.height;
+    // Transparency (spec "Transparency"): every fragment of a transparent triangle, kept
+    // per pixel and composited after the opaque surfaces are resolved.
+    struct Fragment {
+        double depth;
+        std::size_t triangle;
+        dvec3 color;
+        double kt;
+    };
+    std::vector<std::vector<Fragment>> transparent(std::size_t(width) * height);
     Image image{width, height,
                 std::vector<glm::vec4>(std::size_t(width) * height, glm::vec4(scene.background, 1.0f))};
     std::vector<double> depth(image.pixels.size(), 1.0); // a depth of exactly 1 is never drawn
@@ -431,6 +442,14 @@ Image renderReference(const Scene& scene, const Geometry& geometry) {
             double ndcY = 2.0 * (px.y + 0.5) / height - 1.0;
             Barycentrics b = barycentrics(tri, ndcX, ndcY);
             double z = depthAt(tri, b);
+            const double kt = tri.item->material.transparency;
+            if (kt > 0.0) {
+                if (!(z < 1.0)) continue; // at or beyond the far plane
+                dvec3 color = fragment(scene, tri, b, z, std::uint32_t(index));
+                if (scene.wireframe) color = wireframeOverlay(tri, color, px.x, px.y, width, height);
+                transparent[std::size_t(px.y) * width + px.x].push_back({z, index, color, kt});
+                continue;
+            }
             double& stored = depth[std::size_t(px.y) * width + px.x];
             if (!(z < stored)) continue; // smaller wins; on a tie the earlier triangle stays
             stored = z;
@@ -438,6 +457,26 @@ Image renderReference(const Scene& scene, const Geometry& geometry) {
             if (scene.wireframe) color = wireframeOverlay(tri, color, px.x, px.y, width, height);
             image.at(px.x, px.y) = glm::vec4(glm::vec3(color), 1.0f);
         }
+    }
+    // The transparent fragments strictly in front of the opaque surface, nearest first (equal
+    // depth: draw order), at most kMaxTransparentLayers of them, front to back:
+    // I = (1 - kt1) I1 + kt1 ((1 - kt2) I2 + kt2 (... I_behind)).
+    for (std::size_t p = 0; p < transparent.size(); ++p) {
+        std::vector<Fragment>& list = transparent[p];
+        std::erase_if(list, [&](const Fragment& f) { return !(f.depth < depth[p]); });
+        if (list.empty()) continue;
+        std::sort(list.begin(), list.end(), [](const Fragment& a, const Fragment& b) {
+            return a.depth != b.depth ? a.depth < b.depth : a.triangle < b.triangle;
+        });
+        if (list.size() > gpu::kMaxTransparentLayers) list.resize(gpu::kMaxTransparentLayers);
+        dvec3 sum(0.0);
+        double transmitted = 1.0;
+        for (const Fragment& f : list) {
+            sum += transmitted * (1.0 - f.kt) * f.color;
+            transmitted *= f.kt;
+        }
+        glm::vec4& out = image.pixels[p];
+        out = glm::vec4(glm::vec3(sum + transmitted * dvec3(glm::vec3(out))), 1.0f);
     }
     return image;
 }

@@ -353,8 +353,10 @@ TEST(LoadMesh, ObjWithMtl) {
     expectNear(m.parts[0].material->kd, {0.9f, 0.1f, 0.1f});
     expectNear(m.parts[0].material->ks, {0.3f, 0.3f, 0.3f});
     EXPECT_FLOAT_EQ(m.parts[0].material->shininess, 12.0f);
+    EXPECT_FLOAT_EQ(m.parts[0].material->transparency, 0.75f); // d 0.25
     ASSERT_TRUE(m.parts[1].material);
     expectNear(m.parts[1].material->kd, {0.2f, 0.4f, 0.6f});
+    EXPECT_FLOAT_EQ(m.parts[1].material->transparency, 0.4f); // Tr 0.4
     expectNear(m.parts[1].positions[m.parts[1].triangles[0].x], {2, 0, 0});
     EXPECT_TRUE(m.parts[0].normals.empty());
 }

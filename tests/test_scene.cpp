@@ -1,4 +1,5 @@
 // Scene file parsing (docs/scene-format.md) and the camera matrices.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -577,9 +578,30 @@ TEST(SceneFile, LightingDemoScenesParse) {
     EXPECT_EQ(blinn.objects[2].material.specular, Specular::Blinn);
     Scene fast = loadScene(sourceDir() / "scenes" / "fast-phong.json");
     EXPECT_EQ(fast.shading, Shading::PhongFast);
-    for (const Scene* s : {&spot, &blinn, &fast})
+    Scene glass = loadScene(sourceDir() / "scenes" / "transparency.json");
+    EXPECT_EQ(std::count_if(glass.objects.begin(), glass.objects.end(),
+                            [](const SceneObject& o) { return o.material.transparency.value_or(0.0f) > 0.0f; }),
+              3);
+    for (const Scene* s : {&spot, &blinn, &fast, &glass})
         for (const SceneObject& o : s->objects)
             EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
+}
+
+// Issue 13: "transparency" in a material, kt in [0, 1].
+TEST(Scene, TransparencyKey) {
+    Scene s = parseScene(withObject(R"("material": {"transparency": 0.25})").text(), kFile);
+    ASSERT_TRUE(s.objects[0].material.transparency);
+    EXPECT_FLOAT_EQ(*s.objects[0].material.transparency, 0.25f);
+    EXPECT_FALSE(parseScene(withObject("").text(), kFile).objects[0].material.transparency);
+    EXPECT_EQ(Material{}.transparency, 0.0f);
+    for (const char* edge : {"0", "1"})
+        EXPECT_NO_THROW(parseScene(withObject(std::string(R"("material": {"transparency": )") + edge + "}").text(), kFile));
+    expectError(withObject(R"("material": {"transparency": 1.5})").text(), "/objects/0/material/transparency",
+                "must be between 0 and 1, got 1.5");
+    expectError(withObject(R"("material": {"transparency": -0.1})").text(), "/objects/0/material/transparency",
+                "must be between 0 and 1, got -0.1");
+    expectError(withObject(R"("material": {"transparency": "half"})").text(), "/objects/0/material/transparency",
+                "expected a number, got string");
 }
 
 // Issue 12: the debug views are shading models; "wireframe" is a top-level boolean.

@@ -203,6 +203,10 @@ void createContext(Context& ctx, const ContextOptions& options) {
     f12.shaderBufferInt64Atomics = VK_TRUE;
     VkPhysicalDeviceFeatures2 f = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.shaderInt64 = VK_TRUE;
+    VkPhysicalDeviceFeatures available;
+    vkGetPhysicalDeviceFeatures(ctx.physicalDevice, &available);
+    f.features.fragmentStoresAndAtomics = available.fragmentStoresAndAtomics;
+    ctx.fragmentStores = available.fragmentStoresAndAtomics == VK_TRUE;
 
     VkDeviceCreateInfo deviceInfo = {VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f};
     deviceInfo.queueCreateInfoCount = 1;
@@ -226,6 +230,9 @@ void adoptContext(Context& ctx, VkInstance instance, VkPhysicalDevice physicalDe
     if (!deviceSupportsVkshade(physicalDevice, &missing))
         throw std::runtime_error(std::string("the Vulkan device '") + ctx.properties.deviceName +
                                  "' lacks what vkshade needs:" + missing);
+    VkPhysicalDeviceFeatures available;
+    vkGetPhysicalDeviceFeatures(physicalDevice, &available);
+    ctx.fragmentStores = available.fragmentStoresAndAtomics == VK_TRUE;
     vkGetDeviceQueue(device, queueFamily, queueIndex, &ctx.queue);
 }
 

@@ -43,6 +43,10 @@ struct Context {
     bool ownsInstance = false;
     bool ownsDevice = false;
     bool forceStaging = false;
+    // fragmentStoresAndAtomics is enabled (the raster backend's transparency
+    // needs it): vkshade's own device enables it where the device has it; an
+    // application's device is taken to have it enabled where it exists.
+    bool fragmentStores = false;
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memoryProperties{};
     std::string driverName; // VkPhysicalDeviceDriverProperties::driverInfo
