@@ -149,6 +149,11 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"bad_shading_names_the_views", triangleScene(), "--shading normal",
                                "normals, depth or triangles"},
                       BadInput{"bad_wireframe", triangleScene(R"("wireframe": "yes",)"), "", "/wireframe"},
+                      BadInput{"bad_transparency",
+                               R"({ "image": { "width": 8, "height": 8 }, "camera": { "eye": [0, 0, 3], "target": [0, 0, 0] }, "objects": [ { "mesh": ")" +
+                                   source("tests/data/triangle.obj").string() +
+                                   R"(", "material": { "transparency": 2 } } ] })",
+                               "", "/objects/0/material/transparency: must be between 0 and 1"},
                       BadInput{"bad_format", triangleScene(), "", "xyz", ".xyz"},
                       BadInput{"huge_image", triangleScene(), "--size 60000x60000", "limit"}),
     [](const auto& info) { return std::string(info.param.name); });

@@ -582,7 +582,9 @@ TEST(SceneFile, LightingDemoScenesParse) {
     EXPECT_EQ(std::count_if(glass.objects.begin(), glass.objects.end(),
                             [](const SceneObject& o) { return o.material.transparency.value_or(0.0f) > 0.0f; }),
               3);
-    for (const Scene* s : {&spot, &blinn, &fast, &glass})
+    Scene sides = loadScene(sourceDir() / "scenes" / "two-sided.json");
+    EXPECT_TRUE(sides.twoSided);
+    for (const Scene* s : {&spot, &blinn, &fast, &glass, &sides})
         for (const SceneObject& o : s->objects)
             EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
 }
