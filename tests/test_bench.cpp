@@ -250,7 +250,9 @@ TEST(Bench, FullscreenIsOneTriangleOverEveryTile) {
         EXPECT_EQ(r.value("triangles", 0), 1);
         EXPECT_EQ(r.value("pixels", 0), 64 * 48);
         // 64x48 is 4x3 tiles of 16x16 pixels, all covered: one work item each.
-        if (r.value("backend", "") == "compute") EXPECT_EQ(r.value("work_items", 0), 12);
+        if (r.value("backend", "") == "compute") {
+            EXPECT_EQ(r.value("work_items", 0), 12);
+        }
     }
     EXPECT_EQ(records, rasterAvailable() ? 2u : 1u);
 }

@@ -173,7 +173,9 @@ TEST(Wireframe, DrawsTheEdgesAndLeavesTheRestAlone) {
                     continue;
                 }
                 double d = edgeDistance(x, y);
-                if (d >= 1.0) EXPECT_EQ(p, q) << "pixel " << x << "," << y << " at " << d << " px from an edge";
+                if (d >= 1.0) {
+                    EXPECT_EQ(p, q) << "pixel " << x << "," << y << " at " << d << " px from an edge";
+                }
                 if (d <= 0.1) {
                     ++onEdge;
                     EXPECT_GT(std::min({q.r, q.g, q.b}), 0.85f) << "pixel " << x << "," << y << " on an edge";

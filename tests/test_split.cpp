@@ -157,7 +157,9 @@ TEST(SplitLimits, ImageBeyondOneStorageBufferRendersInBands) {
         for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
         if (b == Backend::Compute && r.stats().bands == 1 && r.deviceName().find("llvmpipe") == std::string::npos)
             GTEST_SKIP() << r.deviceName() << " binds the whole colour buffer";
-        if (b == Backend::Compute) EXPECT_GE(r.stats().bands, 2u);
+        if (b == Backend::Compute) {
+            EXPECT_GE(r.stats().bands, 2u);
+        }
     }
     Comparison cmp = compareImages(images[Backend::Compute], images[Backend::Raster]);
     EXPECT_TRUE(cmp.agrees) << cmp.report;
