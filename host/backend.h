@@ -83,6 +83,7 @@ struct PassPush {
     std::uint32_t flags;  // shade: kShadeBackground
     std::uint32_t bandFirst = 0; // compute: the image band's first row
     std::uint32_t bandRows = 0;  // and its rows
+    std::uint32_t range = 0;     // compute: the setup range (transparency's lists)
 };
 
 // The uniform block, draw items and lights of one frame.

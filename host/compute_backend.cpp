@@ -18,6 +18,7 @@
 #include "raster.comp.h"
 #include "setup.comp.h"
 #include "shade.comp.h"
+#include "peelargs.comp.h"
 #include "tiles.comp.h"
 #include "vertex.comp.h"
 
@@ -104,6 +105,12 @@ public:
                                 peelClipping[] = {kFrameModelAny, 1, 1, kLightingAll, 0, 0, kPeelTriangles};
             vk::createComputeProgram(rasterPeel_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peel);
             vk::createComputeProgram(rasterPeelClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peelClipping);
+            vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
+            const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
+                                moveTiles[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeysTiles};
+            vk::createComputeProgram(moveKeys_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, move);
+            vk::createComputeProgram(moveKeysTiles_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+                                     moveTiles);
             const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
             vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
                                      composite);
@@ -159,6 +166,7 @@ public:
             frame.counts.w = std::uint32_t(workCapacity_);
             vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
             stats.uploadedBytes += sizeof frame;
+            if (transparent) ensurePeelLists(); // the ranges may have changed
             if (descriptorsDirty_) writeDescriptors();
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
@@ -197,7 +205,8 @@ public:
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
                                   uniformLights_.size + image_.size + tileFlags_.size + tileList_.size +
-                                  fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size;
+                                  fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size +
+                                  transparentList_.size + peelState_.size + peelArgs_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
         return bandCount() > 1 ? image_ : color_;
     }
@@ -348,6 +357,7 @@ private:
     // The passes that rasterize a setup range: the opaque ones, or a peel pass's.
     struct RangePrograms {
         const vk::Program *setup, *clip, *raster, *rasterClipped;
+        bool indirectSetup = false; // the setup dispatch comes from peelArgs_ (the peel passes)
     };
 
     // Setup, clip, args and raster over range r (its batch's set bound), then
@@ -358,8 +368,17 @@ private:
                         std::uint32_t flags, std::uint32_t bandFirst, std::uint32_t bandRows) {
         const SetupRange& range = ranges_[r];
         const GpuBatch& batch = geometry_.batches[range.batch];
-        run1D(cmd, *p.setup, {range.count, range.first, 0, batch.firstTriangle, flags, bandFirst, bandRows},
-              (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
+        const PassPush setupPush = {range.count, range.first, 0, batch.firstTriangle, flags, bandFirst, bandRows,
+                                    std::uint32_t(r)};
+        if (p.indirectSetup) {
+            PassPush push = setupPush;
+            push.stride = ctx_.properties.limits.maxComputeWorkGroupCount[0] * kGroupSize1D; // as peelargs.comp folds
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.setup->pipeline);
+            vkCmdDispatchIndirect(cmd, peelArgs_.buffer, VkDeviceSize(r) * sizeof(glm::uvec4));
+        } else {
+            run1D(cmd, *p.setup, setupPush, (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
+        }
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "setup");
 
@@ -415,6 +434,7 @@ private:
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
         vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0u);
         vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
+        if (transparency) vkCmdFillBuffer(cmd, peelState_.buffer, 0, VK_WHOLE_SIZE, 0u); // the ranges' lists, empty
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         vk::timerMark(timer_, cmd, "clear");
@@ -543,12 +563,30 @@ private:
 
     // The transparency buffers of the band (kept until the size changes).
     void ensureTransparency() {
+        ensurePeelLists();
         if (accum_.buffer && layerKeys_.buffer && prevKeys_.buffer) return;
         const std::size_t pixels = std::size_t(width_) * bandRows_;
         descriptorsDirty_ = true;
         vk::createBuffer(accum_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(layerKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(prevKeys_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+    }
+
+    // The transparent-triangle list (a place per triangle of the geometry),
+    // the per-range counts and the per-range dispatches, for the current ranges.
+    void ensurePeelLists() {
+        auto ensure = [&](vk::Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage) {
+            if (b.buffer && b.size >= bytes) return;
+            vkDeviceWaitIdle(ctx_.device);
+            vk::destroyBuffer(b, ctx_);
+            vk::createBuffer(b, ctx_, bytes, usage, vk::MemoryUse::Device);
+            descriptorsDirty_ = true;
+        };
+        const VkDeviceSize ranges = std::max<std::size_t>(ranges_.size(), 1);
+        ensure(transparentList_, 4 * VkDeviceSize(std::max<std::uint32_t>(geometry_.triangleCount, 1)),
+               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        ensure(peelState_, 16 + 4 * ranges, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        ensure(peelArgs_, 16 * ranges, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
     }
 
     // Depth peeling over the band, after the opaque shade (docs/scene-format.md,
@@ -570,24 +608,34 @@ private:
         passBarrier(cmd);     // the opaque shade's colour, before the composite reads it
         shaderToTransfer();   // and every earlier pass's access before the fills
         vkCmdFillBuffer(cmd, accum_.buffer, 0, VK_WHOLE_SIZE, 0u); // C = 0, 1 - T = 0
+        // No fragment yet. After each layer the key-move pass makes its keys
+        // the previous layer's and empties them again, over the tiles the
+        // layer covered (a pixel outside them has nothing behind the last layer).
+        vkCmdFillBuffer(cmd, layerKeys_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
         for (std::uint32_t k = 0; k < kMaxTransparentLayers; ++k) {
-            if (k > 0) { // this layer peels past the last one
-                shaderToTransfer();
-                VkBufferCopy copy = {0, 0, layerKeys_.size};
-                vkCmdCopyBuffer(cmd, layerKeys_.buffer, prevKeys_.buffer, 1, &copy);
-                computeBarrier(cmd, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                               VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
-            }
-            vkCmdFillBuffer(cmd, layerKeys_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu); // no fragment yet
+            if (k > 0) shaderToTransfer();
             if (shadeByTiles()) { // the tiles this layer covers, listed afresh
                 vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
                 vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, tileCount), sizeof(std::uint32_t), 0u);
                 vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, emptyTiles), sizeof(glm::uvec4), 0u);
             }
+            if (k == 0) vkCmdFillBuffer(cmd, peelState_.buffer, 0, sizeof(std::uint32_t), 1u); // peel the first layer
+            transferToShader();
+            // This layer's setup dispatches: the ranges' transparent triangles, or
+            // none once the last layer found nothing; then `found` starts afresh.
+            const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
+            PassPush argsPush = {std::uint32_t(ranges_.size()), 0, maxGroupsX * kGroupSize1D, 0, 0, bandFirst, bandRows};
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof argsPush, &argsPush);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, peelArgsPass_.pipeline);
+            vkCmdDispatch(cmd, std::uint32_t(ranges_.size()), 1, 1);
+            computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                           VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT);
+            vkCmdFillBuffer(cmd, peelState_.buffer, 0, sizeof(std::uint32_t), 0u);
             transferToShader();
             // The transparent triangles through setup, clip and raster in peel mode; their item
             // counts go to the layer's own slots of rangeCounts_.
-            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &rasterPeel_, &rasterPeelClipped_};
+            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &rasterPeel_, &rasterPeelClipped_, true};
             const std::size_t slots = std::size_t(bandCount()) * ranges_.size();
             for (std::size_t r = 0; r < ranges_.size(); ++r) {
                 if (r == 0 || ranges_[r].batch != ranges_[r - 1].batch)
@@ -596,7 +644,6 @@ private:
                 rasterizeRange(cmd, peel, r, (1 + k) * slots + band * ranges_.size() + r, k == 0 ? kFirstLayer : 0u,
                                bandFirst, bandRows);
             }
-            const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
             if (shadeByTiles()) { // the covered tiles' list and the layer pass's indirect dispatch
                 const std::uint32_t bandTiles = bandTileCount(bandRows);
                 run1D(cmd, tiles_, {bandTiles, 0, 0, 0, 0, bandFirst, bandRows}, bandTiles);
@@ -617,6 +664,16 @@ private:
                     vk::dispatch2D(cmd, layer, width_, bandRows);
                 passBarrier(cmd); // batches update the same accumulation
             }
+            // prevKeys = layerKeys, layerKeys = none, over the same pixels.
+            PassPush push = {0, 0, shadeByTiles() ? maxGroupsX * kGroupSize1D : 0u, 0, 0, bandFirst, bandRows};
+            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+            const vk::Program& move = shadeByTiles() ? moveKeysTiles_ : moveKeys_;
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, move.pipeline);
+            if (shadeByTiles())
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
+            else
+                vk::dispatch2D(cmd, move, width_, bandRows);
+            passBarrier(cmd);
             vk::timerMark(timer_, cmd, "layer");
         }
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, composite_.pipeline);
@@ -691,6 +748,9 @@ private:
             b[kBindingAccum] = accum_.buffer ? &accum_ : &visibility_;
             b[kBindingLayerKeys] = layerKeys_.buffer ? &layerKeys_ : &visibility_;
             b[kBindingPrevKeys] = prevKeys_.buffer ? &prevKeys_ : &visibility_;
+            b[kBindingTransparentList] = transparentList_.buffer ? &transparentList_ : &visibility_;
+            b[kBindingPeel] = peelState_.buffer ? &peelState_ : &visibility_;
+            b[kBindingPeelArgs] = peelArgs_.buffer ? &peelArgs_ : &visibility_;
             vk::writeDescriptors(ctx_, layout_, s, b);
         }
         descriptorsDirty_ = false;
@@ -699,7 +759,8 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &accum_, &layerKeys_, &prevKeys_})
+                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &accum_, &layerKeys_, &prevKeys_,
+                              &transparentList_, &peelState_, &peelArgs_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -710,7 +771,8 @@ private:
                                            &m.layer[1], &m.peelSetup, &m.peelClip})
                         vk::destroyProgram(*p, ctx_);
         for (vk::Program* p :
-             {&args_, &raster_, &rasterClipped_, &tiles_, &background_, &rasterPeel_, &rasterPeelClipped_, &composite_})
+             {&args_, &raster_, &rasterClipped_, &tiles_, &background_, &rasterPeel_, &rasterPeelClipped_, &composite_,
+              &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
@@ -722,7 +784,8 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program args_, raster_, rasterClipped_, tiles_, background_, rasterPeel_, rasterPeelClipped_, composite_;
+    vk::Program args_, raster_, rasterClipped_, tiles_, background_, rasterPeel_, rasterPeelClipped_, composite_,
+        peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     ModelPasses passes_[2][kFrameModelAny + 1][kLightingAll + 1]; // by transparency, frame model, lighting features
     vk::Timer timer_;
@@ -733,6 +796,8 @@ private:
     vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
     vk::Buffer tileFlags_, tileList_; // uint per 16x16 tile of a band: covered, and the covered tiles' list
     vk::Buffer accum_, layerKeys_, prevKeys_; // transparency, per pixel of a band (once a frame has it)
+    // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
+    vk::Buffer transparentList_, peelState_, peelArgs_;
     vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)

@@ -8,6 +8,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   facets.comp
   fastphong.comp
   tiles.comp
+  peelargs.comp
   draw.vert
   pull.vert
   draw.frag

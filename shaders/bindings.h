@@ -32,6 +32,17 @@ layout(set = 0, binding = kBindingFastPhong, std430) buffer FastPhong {
 layout(set = 0, binding = kBindingAccum, std430) buffer Accum { vec4 accum[]; };
 layout(set = 0, binding = kBindingLayerKeys, std430) buffer LayerKeys { uint64_t layerKeys[]; };
 layout(set = 0, binding = kBindingPrevKeys, std430) buffer PrevKeys { uint64_t prevKeys[]; };
+// Transparency's triangle lists: the opaque setup pass appends each range's
+// transparent triangles (local indices) at the range's own place of the list
+// (global index of its first triangle) and counts them; a peel pass notes
+// whether it found a fragment; peelargs.comp turns both into the next peel
+// setup's indirect dispatch per range (none once a layer is empty).
+layout(set = 0, binding = kBindingTransparentList, std430) buffer TransparentList { uint transparentList[]; };
+layout(set = 0, binding = kBindingPeel, std430) buffer PeelState {
+    uvec4 found; // x: the current peel pass wrote a fragment
+    uint count[]; // per setup range: its transparent triangles
+} peelState;
+layout(set = 0, binding = kBindingPeelArgs, std430) buffer PeelArgs { uvec4 peelArgs[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {
@@ -42,6 +53,7 @@ layout(push_constant) uniform Push {
     uint flags;  // shade: kShadeBackground
     uint bandFirst; // the image band this frame pass works on: its first row
     uint bandRows;  // and its rows (the visibility and colour buffers hold these rows only)
+    uint range;     // setup and peel args: the setup range (transparency's per-range lists)
 } push;
 
 // Specialization constant 2: kFrameModelAny, or the shading model of every
@@ -57,15 +69,12 @@ layout(constant_id = 2) const uint kFrameModel = kFrameModelAny;
 layout(constant_id = 3) const bool kClipping = true;
 
 // Specialization constant 8, in the setup, clip and raster passes: every
-// triangle (a frame without transparency); the opaque ones only (kt = 0);
-// or a peel pass over the transparent ones (kt > 0), which finds each
-// pixel's nearest fragment behind the last layer (raster.h's rasterizeRect).
+// triangle (a frame without transparency); the opaque ones only (kt = 0),
+// listing the transparent ones (transparentList); or a peel pass over that
+// list, which finds each pixel's nearest fragment behind the last layer
+// (raster.h's rasterizeRect).
 layout(constant_id = 8) const uint kTriangles = kEveryTriangle;
 
-// Whether the setup pass takes a triangle of this draw item.
-bool takesTriangle(ItemGpu m) {
-    return kTriangles == kEveryTriangle || (m.kd.w > 0.0) == (kTriangles == kPeelTriangles);
-}
 
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {

@@ -112,7 +112,10 @@ VKSHADE_CONST(uint, kBindingFastPhong, 16u);
 VKSHADE_CONST(uint, kBindingAccum, 17u);
 VKSHADE_CONST(uint, kBindingLayerKeys, 18u);
 VKSHADE_CONST(uint, kBindingPrevKeys, 19u);
-VKSHADE_CONST(uint, kBindingCount, 20u);
+VKSHADE_CONST(uint, kBindingTransparentList, 20u); // uint per triangle: each range's transparent ones
+VKSHADE_CONST(uint, kBindingPeel, 21u);            // uvec4 found, then uint per setup range
+VKSHADE_CONST(uint, kBindingPeelArgs, 22u);        // VkDispatchIndirectCommand (uvec4) per setup range
+VKSHADE_CONST(uint, kBindingCount, 23u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);
@@ -138,6 +141,10 @@ VKSHADE_CONST(uint, kShadeLayer, 3u);
 VKSHADE_CONST(uint, kShadeComposite, 4u);
 // The fast path's layer pass: only the tiles the peel pass flagged.
 VKSHADE_CONST(uint, kShadeLayerTiles, 5u);
+// After a layer: its keys become the previous layer's and are emptied, over
+// every pixel, or over the tiles the peel flagged.
+VKSHADE_CONST(uint, kShadeMoveKeys, 6u);
+VKSHADE_CONST(uint, kShadeMoveKeysTiles, 7u);
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

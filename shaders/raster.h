@@ -234,6 +234,7 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
                 if (bits >= visibilityWords[2u * index + 1u]) continue; // at or behind the opaque surface
                 if (!firstLayer && key <= prevKeys[index]) continue;    // peeled already
                 if (key < layerKeys[index]) atomicMin(layerKeys[index], key);
+                peelState.found.x = 1u;
                 tileFlags[(uint(y) - push.bandFirst) / kTileSize * frame.size.z + uint(x) / kTileSize] = 1u;
                 continue;
             }

@@ -15,7 +15,11 @@ layout(local_size_x_id = 0) in;
 // t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
     uvec4 tri = triangles[t];
-    if (kTriangles != kEveryTriangle && !takesTriangle(items[tri.w])) return; // transparency: the other pass's
+    // Transparency: the opaque pass lists the transparent triangles for the peel passes.
+    if (kTriangles == kOpaqueTriangles && !kClipping && items[tri.w].kd.w > 0.0) {
+        transparentList[push.base + push.first + atomicAdd(peelState.count[push.range], 1u)] = t;
+        return;
+    }
     Setup s;
     if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) {
         if (gNeedsClipping) clipList[atomicAdd(counters.clipCount, 1u)] = t; // at most once per triangle
@@ -55,6 +59,11 @@ void main() {
     if (kClipping) {
         uint i = linearIndex();
         if (i < counters.clipCount) setupOne(clipList[i]);
+        return;
+    }
+    if (kTriangles == kPeelTriangles) { // the range's transparent triangles (an indirect dispatch)
+        uint i = linearIndex();
+        if (i < peelState.count[push.range]) setupOne(transparentList[push.base + push.first + i]);
         return;
     }
     uint first = linearIndex() * kSetupBatch;

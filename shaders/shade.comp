@@ -133,7 +133,8 @@ void main() {
     // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
     uvec2 local = gl_GlobalInvocationID.xy;
     const bool layer = kShadeMode == kShadeLayer || kShadeMode == kShadeLayerTiles;
-    if (kShadeMode == kShadeBackgroundOnly || kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles) {
+    if (kShadeMode == kShadeBackgroundOnly || kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles ||
+        kShadeMode == kShadeMoveKeysTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
         bool covered = kShadeMode != kShadeBackgroundOnly;
         if (group >= 4u * (covered ? counters.tileCount : counters.emptyTiles.x)) return;
@@ -146,6 +147,11 @@ void main() {
     uint index = local.y * frame.size.x + uint(pixel.x);
     if (kShadeMode == kShadeBackgroundOnly) { // a tile no triangle covers
         colorOut[index] = vec4(frame.background.xyz, 1.0);
+        return;
+    }
+    if (kShadeMode == kShadeMoveKeys || kShadeMode == kShadeMoveKeysTiles) { // the next layer peels past this one
+        prevKeys[index] = layerKeys[index];
+        layerKeys[index] = ~uint64_t(0);
         return;
     }
     if (kShadeMode == kShadeComposite) { // the transparent layers over what lies behind them
