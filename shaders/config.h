@@ -33,7 +33,11 @@ VKSHADE_CONST(uint, kTileSize, 16u);
 // marks the items of a triangle that needed clipping, which the raster pass
 // with clipping takes (the one without clipping code takes the others).
 VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
-VKSHADE_CONST(uint, kSmallTrianglePixels, 256u);
+// 1024 rather than 256: at 16K triangles and 1920x1080 (bounds of 300-1000
+// pixels) setup + raster took 41.6 ms with 256 and 26 ms with 1024 (2048: 28),
+// the same at 256K and 1M. An invocation's 16 triangles then walk at most
+// 16K pixels, well inside lavapipe's ~65K loop iterations an invocation.
+VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 
 // Triangles one setup invocation handles in turn (amortises its fixed cost).
 VKSHADE_CONST(uint, kSetupBatch, 16u);

@@ -120,7 +120,7 @@ inline World threeObjects(Shading model, bool nearCut, std::size_t front, std::s
     w.scene.objects[1].transform.rotate = {70.0f, 0.0f, 0.0f};
     w.scene.objects[2].transform.translate = {-1.5f, 0.3f, -2.0f};
     w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(front)),
-                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 6, 4)),
                                                           meshOf(makeSphereWithTriangles(back))});
     return w;
 }

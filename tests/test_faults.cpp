@@ -53,7 +53,7 @@ Frames frames() {
     f.scene.objects[2].transform.translate = {0.0f, 0.0f, -6.0f}; // a backdrop of big triangles (tile work)
     f.geometry = buildGeometry(f.scene, std::vector<Mesh>{meshOf(makeSphere(1.0f, 10, 20)),
                                                           meshOf(makeTorus(0.5f, 0.2f, 8, 6)),
-                                                          meshOf(makeSphere(4.0f, 4, 8))});
+                                                          meshOf(makeSphere(4.0f, 3, 6))});
     f.a = frameFromScene(f.scene, f.geometry);
     f.b = f.a;
     f.b.width = 80;

@@ -113,7 +113,7 @@ World transparentWorld(Shading model, bool nearCut) {
     w.scene.objects[1].material.transparency = 0.35f; // the torus close to the camera
     w.scene.objects[1].transform.translate = {0.1f, 0.0f, 0.6f}; // through the sphere
     w.geometry = buildGeometry(w.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
-                                                          meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                          meshOf(makeTorus(0.9f, 0.35f, 6, 4)),
                                                           meshOf(makeSphereWithTriangles(2000))});
     return w;
 }
@@ -139,7 +139,7 @@ TEST(Transparency, BothBackendsAgreeWithTheReference) {
             World opaque = w;
             for (SceneObject& o : opaque.scene.objects) o.material.transparency = 0.0f;
             opaque.geometry = buildGeometry(opaque.scene, std::vector<Mesh>{meshOf(makeSphereWithTriangles(3000)),
-                                                                            meshOf(makeTorus(0.9f, 0.35f, 10, 6)),
+                                                                            meshOf(makeTorus(0.9f, 0.35f, 6, 4)),
                                                                             meshOf(makeSphereWithTriangles(2000))});
             EXPECT_FALSE(compareImages(renderGpu(opaque.scene, opaque.geometry, Backend::Compute), images[0]).agrees);
         }
