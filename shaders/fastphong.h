@@ -72,9 +72,11 @@ vec3 taylorNormal(vec3 w, vec3 N0, vec3 N1, vec3 N2) {
 // The colour of a phong-fast pixel with interpolation weights w: fast, or
 // exact Phong where the triangle falls back (N = normalise(sum w_i N_i) at
 // P = sum w_i P_i, as the phong model).
+// (One evaluation of the lighting model: lavapipe would run both of two.)
 vec3 fastPhongColor(vec3 w, vec3 P0, vec3 P1, vec3 P2, vec3 N0, vec3 N1, vec3 N2, ItemGpu m, bool exact) {
-    if (exact) return lightingModel(w.x * P0 + w.y * P1 + w.z * P2, safeNormalize(w.x * N0 + w.y * N1 + w.z * N2), m);
-    return lightingModel((P0 + P1 + P2) / 3.0, taylorNormal(w, N0, N1, N2), m);
+    vec3 P = exact ? w.x * P0 + w.y * P1 + w.z * P2 : (P0 + P1 + P2) / 3.0;
+    vec3 N = exact ? safeNormalize(w.x * N0 + w.y * N1 + w.z * N2) : taylorNormal(w, N0, N1, N2);
+    return lightingModel(P, N, m);
 }
 
 #endif

@@ -176,11 +176,12 @@ void main() {
             color = m.kd.xyz;
         } else if (shading == kShadingFlat) {
             color = faceColor[t].xyz;
-        } else if (shading == kShadingDepth) {
-            color = depthColor(uintBitsToFloat(uint(key >> 32)));
-        } else if (shading == kShadingTriangles) {
-            color = triangleColor(uint(key & 0xffffffffUL));
         }
+        // The debug views' colours in loops that run once or not at all (see below).
+        for (uint once = shading == kShadingDepth ? 1u : 0u; once > 0u; --once)
+            color = depthColor(uintBitsToFloat(uint(key >> 32)));
+        for (uint once = shading == kShadingTriangles ? 1u : 0u; once > 0u; --once)
+            color = triangleColor(uint(key & 0xffffffffUL));
         // Interpolation and per-pixel lighting as a loop that runs once or not
         // at all: lavapipe skips a loop no lane enters, not an untaken branch.
         uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
@@ -189,13 +190,14 @@ void main() {
                                 : 0u;
         for (uint once = 0u; once < interpolated; ++once) {
             Varying v = interpolatePixel(tri, shading, pixel);
-            if (shading == kShadingGouraud) {
-                color = v.a;
-            } else if (shading == kShadingPhong) {
-                color = lightingModel(v.b, safeNormalize(v.a), m);
-            } else if (shading == kShadingNormals) {
+            if (shading == kShadingGouraud) color = v.a;
+            for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal)
                 color = normalColor(safeNormalize(v.a));
-            } else {
+            // Each lighting evaluation in a loop of its own, for the same reason:
+            // the passes for any model (the reference) pay only for the models present.
+            for (uint phong = shading == kShadingPhong ? 1u : 0u; phong > 0u; --phong)
+                color = lightingModel(v.b, safeNormalize(v.a), m);
+            for (uint fast = shading == kShadingPhongFast ? 1u : 0u; fast > 0u; --fast) {
                 uint g = push.base + t;
                 bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
                 color = fastPhongColor(v.a, positions[tri.x].xyz, positions[tri.y].xyz, positions[tri.z].xyz,
