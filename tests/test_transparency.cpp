@@ -189,5 +189,22 @@ TEST(Transparency, FastPathGivesTheReferencePassesBits) {
     for (const std::string& m : reference.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// An image rendered in bands of rows (the compute backend's path for images
+// beyond one storage buffer) peels each band on its own: the same bits.
+TEST(Transparency, BandsGiveTheSameBits) {
+    RendererOptions o;
+    o.validation = true;
+    o.maxBandRows = 16;
+    Renderer banded(o);
+    World w = transparentWorld(Shading::Phong, false);
+    banded.upload(w.geometry);
+    Image image = banded.render(frameFromScene(w.scene, w.geometry));
+    EXPECT_GE(banded.stats().bands, 6u);
+    Image whole = renderGpu(w.scene, w.geometry, Backend::Compute);
+    ASSERT_EQ(image.pixels.size(), whole.pixels.size());
+    EXPECT_EQ(std::memcmp(image.pixels.data(), whole.pixels.data(), image.pixels.size() * sizeof(glm::vec4)), 0);
+    for (const std::string& m : banded.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 } // namespace
 } // namespace vkshade::test
