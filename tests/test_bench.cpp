@@ -180,6 +180,9 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
         // The quick sweep's meshes fit one batch; compute runs one setup range per batch.
         EXPECT_EQ(r.value("batches", 0), 1);
         EXPECT_EQ(r.value("setup_ranges", -1), r.value("backend", std::string()) == "compute" ? 1 : 0);
+        // Fast Phong's counts are there (zero: the quick sweep has no phong-fast model).
+        EXPECT_EQ(r.value("fast_phong_triangles", -1), 0);
+        EXPECT_EQ(r.value("fast_phong_fallbacks", -1), 0);
 
         expectFigure(field(r, "frame_ms"), "frame_ms");
         expectFigure(field(r, "wall_ms"), "wall_ms");

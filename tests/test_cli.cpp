@@ -65,6 +65,25 @@ std::string litTriangleScene(const std::string& extra = "") {
            R"(", "transform": { "scale": 0.08 } } ] })";
 }
 
+// --verbose counts fast Phong's fallbacks: the teapot's 16,256 triangles, of
+// which some (the most curved) fall back and most do not, in both backends.
+TEST(Cli, VerboseCountsFastPhongFallbacks) {
+    for (const char* backend : {"compute", "raster"}) {
+        fs::path out = tempDir() / "fast.png";
+        CliRun r = vkshade("render '" + source("scenes/fast-phong.json").string() + "' -o '" + out.string() +
+                           "' --size 96x54 --verbose --backend " + backend);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const std::string marker = "vkshade: fast Phong: ";
+        const std::size_t at = r.err.find(marker);
+        ASSERT_NE(at, std::string::npos) << r.err;
+        unsigned fell = 0, total = 0;
+        ASSERT_EQ(std::sscanf(r.err.c_str() + at + marker.size(), "%u of %u", &fell, &total), 2) << r.err;
+        EXPECT_EQ(total, 16256u) << backend;
+        EXPECT_GT(fell, 0u) << backend;
+        EXPECT_LT(fell, total / 2) << backend;
+    }
+}
+
 TEST(Cli, DebugViewsAndWireframe) {
     const std::string scene = writeScene("views.json", litTriangleScene()).string();
     std::string images[5];
