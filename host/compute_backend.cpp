@@ -142,7 +142,7 @@ public:
     }
 
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
-        const bool transparent = hasTransparency(f);
+        const bool transparent = hasTransparency(f), fastPhong = usesFastPhong(f);
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel + (transparent ? kTransparencyBytesPerPixel : 0));
         resizeFrame(f.width, f.height);
         if (transparent) ensureTransparency();
@@ -174,14 +174,14 @@ public:
                                                        (transparent ? 1 + kMaxTransparentLayers *
                                                                               (2 + 4 * ranges_.size()) : 0))));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
-                if (usesFastPhong(f)) {
+                if (fastPhong) {
                     vk::timerBegin(timer_, cmd);
                     recordFastPhong(cmd, ctx_, fastPhong_, layout_, geometry_, VK_SHADER_STAGE_COMPUTE_BIT,
                                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
                     vk::timerMark(timer_, cmd, "fastphong");
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
-                    record(cmd, passes, band, f.wireframe, !usesFastPhong(f), transparent);
+                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent);
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t passes = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -197,7 +197,7 @@ public:
 
         for (const vk::PassTime& p : vk::timerRead(timer_, ctx_)) stats.passes.push_back({p.name, p.ms});
         stats.fastPhongTriangles = stats.fastPhongFallbacks = 0;
-        if (usesFastPhong(f)) readFastPhong(ctx_, pool_, fastPhong_, stats);
+        if (fastPhong) readFastPhong(ctx_, pool_, fastPhong_, stats);
         stats.batches = geometry_.batches.size();
         stats.setupRanges = ranges_.size();
         stats.bands = bandCount();

@@ -75,7 +75,6 @@ layout(constant_id = 3) const bool kClipping = true;
 // (raster.h's rasterizeRect).
 layout(constant_id = 8) const uint kTriangles = kEveryTriangle;
 
-
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {
     return kFrameModel == kFrameModelAny ? m.info.x : kFrameModel;

@@ -203,13 +203,13 @@ EdgeRow edgeRow(Setup s, int y, int x0) {
 // Depth test of every covered pixel of `rect` against the visibility buffer:
 // the key (depth bits << 32 | triangle) makes the smallest depth win and, on
 // equal depth, the triangle that comes first. Depth >= 1 is not drawn.
-// A peel pass (kTriangles == kPeelTriangles) goes through the same setup,
-// clip and tile work list as the opaque pass (one invocation cannot walk a
-// large triangle: lavapipe 22.3 stops an invocation's loops after about 65K
-// iterations in all, measured as a transparent square cut off after ~30K
-// pixels), and tests against this layer's keys instead, and takes only fragments in front of the opaque surface
-// (depth strictly less) and behind the previous layer (key greater; the
-// first layer, push.flags & kFirstLayer, has none).
+// A peel pass (kTriangles == kPeelTriangles) takes instead the fragments in
+// front of the opaque surface (depth strictly less) and behind the previous
+// layer (key greater; the first layer, push.flags & kFirstLayer, has none)
+// into this layer's keys. It goes through the same setup, clip and tile work
+// list as the opaque pass: one invocation cannot walk a large triangle, since
+// lavapipe 22.3 stops an invocation's loops after about 65K iterations in all
+// (measured: a transparent square cut off after ~30K pixels).
 void rasterizeRect(Setup s, uint tri, ivec4 rect) {
     const bool peel = kTriangles == kPeelTriangles;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
