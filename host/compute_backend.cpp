@@ -95,10 +95,6 @@ public:
             vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, noClipping);
             vk::createComputeProgram(rasterClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, clipping);
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
-            // Constants 2-6: the background half of the shade pass needs no model and no lighting.
-            const std::uint32_t background[] = {kShadingConstant, 1, 1, 0, kShadeBackgroundOnly};
-            vk::createComputeProgram(background_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
-                                     background);
             // Transparency: the raster pass of the peel passes (constant 8,
             // bindings.h), without and with clipping, and the composite.
             const std::uint32_t peel[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kPeelTriangles},
@@ -154,6 +150,7 @@ public:
 
         const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f), f.wireframe, transparent);
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
+        backgroundColor_ = frame.background;
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
         stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_;
@@ -170,7 +167,7 @@ public:
             if (descriptorsDirty_) writeDescriptors();
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
-                             std::uint32_t(1 + bands * (3 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
+                             std::uint32_t(1 + bands * (4 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
                                                        (transparent ? 1 + kMaxTransparentLayers *
                                                                               (2 + 4 * ranges_.size()) : 0))));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
@@ -220,8 +217,9 @@ private:
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
     };
 
-    // The shade pass over covered tiles and a background pass (the fast path),
-    // or over every pixel (the reference, with the other specializations).
+    // The shade pass over the covered tiles' covered pixels, the band filled
+    // with the background before (the fast path), or over every pixel (the
+    // reference, with the other specializations).
     bool shadeByTiles() const { return split_.specializeModels; }
 
     // The lighting features the frame uses, or all of them (the reference).
@@ -438,6 +436,12 @@ private:
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
         vk::timerMark(timer_, cmd, "clear");
+        if (shadeByTiles()) { // the shade pass writes covered pixels only
+            fillBackground(cmd, bandRows);
+            computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            vk::timerMark(timer_, cmd, "background");
+        }
 
         auto bindBatch = [&](std::uint32_t b) {
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.layout, 0, 1, &layout_.sets[b], 0,
@@ -462,28 +466,24 @@ private:
 
         // The fast path shades the covered tiles only: the tiles the setup and
         // raster passes flagged go to a list (tiles.comp), the indirect
-        // dispatches come from the args pass, and a pass without lighting code
-        // fills the other tiles with the background.
+        // dispatches come from the args pass.
         const std::uint32_t maxGroupsX = ctx_.properties.limits.maxComputeWorkGroupCount[0];
         if (shadeByTiles()) {
             const std::uint32_t bandTiles = bandTileCount(bandRows);
             run1D(cmd, tiles_, {bandTiles, 0, 0, 0, 0, bandFirst, bandRows}, bandTiles);
             passBarrier(cmd);
             recordArgs(cmd, indirectPush(0, bandFirst, bandRows));
-            PassPush push = {bandTiles, 0, maxGroupsX * kGroupSize1D, 0, kShadeBackground, bandFirst, bandRows};
-            vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, background_.pipeline);
-            vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, backgroundArgs));
-            passBarrier(cmd); // the shade passes write other pixels of the same buffer
-            vk::timerMark(timer_, cmd, "background");
+            passBarrier(cmd);
+            vk::timerMark(timer_, cmd, "tiles");
         }
 
         // Shade once per batch: each dispatch takes the pixels its batch won.
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
             bindBatch(b);
-            PassPush push = {batch.triangleCount, 0,        0, batch.firstTriangle, b == 0 ? kShadeBackground : 0u,
-                             bandFirst,          bandRows};
+            // The fast path shades covered pixels only (the band is filled with the background).
+            PassPush push = {batch.triangleCount, 0,        0, batch.firstTriangle,
+                             b == 0 && !shadeByTiles() ? kShadeBackground : 0u, bandFirst, bandRows};
             if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             const vk::Program& shade = passes.shade[wireframe];
@@ -511,6 +511,26 @@ private:
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT,
                        VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT);
+    }
+
+    // The band's colour buffer, every pixel the background: its first row by
+    // updates of at most 64 KiB (vkCmdUpdateBuffer's limit), the others copied
+    // from it. Copies are memcpy on lavapipe, far cheaper than shader stores.
+    void fillBackground(VkCommandBuffer cmd, std::uint32_t bandRows) {
+        const VkDeviceSize row = VkDeviceSize(width_) * sizeof(glm::vec4);
+        const std::size_t chunkPixels = 65536 / sizeof(glm::vec4);
+        std::vector<glm::vec4> pixels(std::min<std::size_t>(width_, chunkPixels), backgroundColor_);
+        for (std::size_t x = 0; x < width_; x += chunkPixels) {
+            const std::size_t n = std::min<std::size_t>(chunkPixels, width_ - x);
+            vkCmdUpdateBuffer(cmd, color_.buffer, x * sizeof(glm::vec4), n * sizeof(glm::vec4), pixels.data());
+        }
+        VkMemoryBarrier written = {VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_TRANSFER_WRITE_BIT,
+                                   VK_ACCESS_TRANSFER_READ_BIT};
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &written, 0,
+                             nullptr, 0, nullptr);
+        std::vector<VkBufferCopy> copies(bandRows > 1 ? bandRows - 1 : 0);
+        for (std::uint32_t y = 1; y < bandRows; ++y) copies[y - 1] = {0, y * row, row};
+        if (!copies.empty()) vkCmdCopyBuffer(cmd, color_.buffer, color_.buffer, std::uint32_t(copies.size()), copies.data());
     }
 
     // Bands of the image: the per-pixel buffers are storage buffers, so an
@@ -617,7 +637,6 @@ private:
             if (shadeByTiles()) { // the tiles this layer covers, listed afresh
                 vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
                 vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, tileCount), sizeof(std::uint32_t), 0u);
-                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, emptyTiles), sizeof(glm::uvec4), 0u);
             }
             if (k == 0) vkCmdFillBuffer(cmd, peelState_.buffer, 0, sizeof(std::uint32_t), 1u); // peel the first layer
             transferToShader();
@@ -771,7 +790,7 @@ private:
                                            &m.layer[1], &m.peelSetup, &m.peelClip})
                         vk::destroyProgram(*p, ctx_);
         for (vk::Program* p :
-             {&args_, &raster_, &rasterClipped_, &tiles_, &background_, &rasterPeel_, &rasterPeelClipped_, &composite_,
+             {&args_, &raster_, &rasterClipped_, &tiles_, &rasterPeel_, &rasterPeelClipped_, &composite_,
               &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
@@ -784,7 +803,8 @@ private:
     SplitOptions split_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
-    vk::Program args_, raster_, rasterClipped_, tiles_, background_, rasterPeel_, rasterPeelClipped_, composite_,
+    glm::vec4 backgroundColor_{0.0f}; // this frame's
+    vk::Program args_, raster_, rasterClipped_, tiles_, rasterPeel_, rasterPeelClipped_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     ModelPasses passes_[2][kFrameModelAny + 1][kLightingAll + 1]; // by transparency, frame model, lighting features

@@ -22,5 +22,4 @@ void main() {
     counters.clipArgs = dispatchFor(counters.clipCount);
     // Four 8x8 workgroups per covered 16x16 tile (shade.comp).
     counters.shadeArgs = dispatchFor(counters.tileCount * 4u * kGroupSize1D);
-    counters.backgroundArgs = dispatchFor(counters.emptyTiles.x * 4u * kGroupSize1D);
 }

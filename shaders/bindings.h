@@ -80,6 +80,15 @@ uint itemModel(ItemGpu m) {
     return kFrameModel == kFrameModelAny ? m.info.x : kFrameModel;
 }
 
+// Whether this pipeline's draw items can have the model: a constant once the
+// pipeline is specialized. Code for a model goes under it, since lavapipe
+// 22.3 pays for a loop of one model's code even when its trip count folds to
+// zero (measured: the constant-shading shade pass at 1080p, 21 ms with the
+// other models' loops present, 6.4 ms without).
+bool frameMayUse(uint model) {
+    return kFrameModel == kFrameModelAny || kFrameModel == model;
+}
+
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).
 // The row stride comes from the host: lavapipe (Mesa 22.3) miscomputes
 // arithmetic on gl_WorkGroupSize when it is a specialization constant.

@@ -134,10 +134,9 @@ VKSHADE_CONST(uint, kFirstLayer, 2u);
 // 15 unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
 
 // The shade pass's modes (specialization constant 6): every pixel of the
-// band (the reference), or its two halves: the tiles no triangle covers (the
-// background alone), and the covered tiles, where the lighting code is.
+// band (the reference), or the covered pixels of the covered tiles, the band
+// filled with the background by a copy before (the fast path).
 VKSHADE_CONST(uint, kShadeEveryPixel, 0u);
-VKSHADE_CONST(uint, kShadeBackgroundOnly, 1u);
 VKSHADE_CONST(uint, kShadeCoveredTiles, 2u);
 // Transparency: shade the pixels of a peeled layer into the accumulation
 // (every pixel of the band), and composite the accumulation over the colour.

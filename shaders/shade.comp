@@ -128,27 +128,22 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
 
 void main() {
     // Rows of the image band (push.bandFirst, push.bandRows); its buffers start at its first row.
-    // Every pixel or the background: a 2D dispatch over the band. Covered
+    // Every pixel: a 2D dispatch over the band. Covered
     // tiles: four 8x8 workgroups per tile of the tile list (an indirect
     // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
     uvec2 local = gl_GlobalInvocationID.xy;
     const bool layer = kShadeMode == kShadeLayer || kShadeMode == kShadeLayerTiles;
-    if (kShadeMode == kShadeBackgroundOnly || kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles ||
+    if (kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles ||
         kShadeMode == kShadeMoveKeysTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
-        bool covered = kShadeMode != kShadeBackgroundOnly;
-        if (group >= 4u * (covered ? counters.tileCount : counters.emptyTiles.x)) return;
-        uint tile = tileList[covered ? group / 4u : push.count - 1u - group / 4u];
+        if (group >= 4u * counters.tileCount) return;
+        uint tile = tileList[group / 4u];
         local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize +
                 uvec2(group % 2u, (group / 2u) % 2u) * kGroupSize2D + gl_LocalInvocationID.xy;
     }
     ivec2 pixel = ivec2(local) + ivec2(0, int(push.bandFirst));
     if (pixel.x >= int(frame.size.x) || local.y >= push.bandRows) return;
     uint index = local.y * frame.size.x + uint(pixel.x);
-    if (kShadeMode == kShadeBackgroundOnly) { // a tile no triangle covers
-        colorOut[index] = vec4(frame.background.xyz, 1.0);
-        return;
-    }
     if (kShadeMode == kShadeMoveKeys || kShadeMode == kShadeMoveKeysTiles) { // the next layer peels past this one
         prevKeys[index] = layerKeys[index];
         layerKeys[index] = ~uint64_t(0);
@@ -172,36 +167,46 @@ void main() {
         ItemGpu m = items[tri.w];
         kt = m.kd.w;
         uint shading = itemModel(m);
+        // Each model's code under frameMayUse (folded away in a pipeline for
+        // one model) and, for the passes of any model, in a loop that runs
+        // once or not at all: lavapipe skips a loop no lane enters, not an
+        // untaken branch.
         if (shading == kShadingConstant) {
             color = m.kd.xyz;
-        } else if (shading == kShadingFlat) {
+        } else if (frameMayUse(kShadingFlat) && shading == kShadingFlat) {
             color = faceColor[t].xyz;
         }
-        // The debug views' colours in loops that run once or not at all (see below).
-        for (uint once = shading == kShadingDepth ? 1u : 0u; once > 0u; --once)
-            color = depthColor(uintBitsToFloat(uint(key >> 32)));
-        for (uint once = shading == kShadingTriangles ? 1u : 0u; once > 0u; --once)
-            color = triangleColor(uint(key & 0xffffffffUL));
-        // Interpolation and per-pixel lighting as a loop that runs once or not
-        // at all: lavapipe skips a loop no lane enters, not an untaken branch.
+        if (frameMayUse(kShadingDepth))
+            for (uint once = shading == kShadingDepth ? 1u : 0u; once > 0u; --once)
+                color = depthColor(uintBitsToFloat(uint(key >> 32)));
+        if (frameMayUse(kShadingTriangles))
+            for (uint once = shading == kShadingTriangles ? 1u : 0u; once > 0u; --once)
+                color = triangleColor(uint(key & 0xffffffffUL));
+        // Interpolation, then the per-pixel lighting.
+        const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
+                                    frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
         uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
                                     shading == kShadingPhongFast
                                 ? 1u
                                 : 0u;
-        for (uint once = 0u; once < interpolated; ++once) {
-            Varying v = interpolatePixel(tri, shading, pixel);
-            if (shading == kShadingGouraud) color = v.a;
-            for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal)
-                color = normalColor(safeNormalize(v.a));
-            // Each lighting evaluation in a loop of its own, for the same reason:
-            // the passes for any model (the reference) pay only for the models present.
-            for (uint phong = shading == kShadingPhong ? 1u : 0u; phong > 0u; --phong)
-                color = lightingModel(v.b, safeNormalize(v.a), m);
-            for (uint fast = shading == kShadingPhongFast ? 1u : 0u; fast > 0u; --fast) {
-                uint g = push.base + t;
-                bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
-                color = fastPhongColor(v.a, positions[tri.x].xyz, positions[tri.y].xyz, positions[tri.z].xyz,
-                                       normals[tri.x].xyz, normals[tri.y].xyz, normals[tri.z].xyz, m, exact);
+        if (mayInterpolate) {
+            for (uint once = 0u; once < interpolated; ++once) {
+                Varying v = interpolatePixel(tri, shading, pixel);
+                if (shading == kShadingGouraud) color = v.a;
+                if (frameMayUse(kShadingNormals))
+                    for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal)
+                        color = normalColor(safeNormalize(v.a));
+                if (frameMayUse(kShadingPhong))
+                    for (uint phong = shading == kShadingPhong ? 1u : 0u; phong > 0u; --phong)
+                        color = lightingModel(v.b, safeNormalize(v.a), m);
+                if (frameMayUse(kShadingPhongFast)) {
+                    for (uint fast = shading == kShadingPhongFast ? 1u : 0u; fast > 0u; --fast) {
+                        uint g = push.base + t;
+                        bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
+                        color = fastPhongColor(v.a, positions[tri.x].xyz, positions[tri.y].xyz, positions[tri.z].xyz,
+                                               normals[tri.x].xyz, normals[tri.y].xyz, normals[tri.z].xyz, m, exact);
+                    }
+                }
             }
         }
         if (kWireframe)

@@ -68,8 +68,6 @@ struct Counters {
     uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
     uvec4 clipArgs;    // VkDispatchIndirectCommand for the clip pass
     uvec4 shadeArgs;   // VkDispatchIndirectCommand for the shade pass over covered tiles
-    uvec4 emptyTiles;  // x: uncovered tiles of the band (from the end of tileList)
-    uvec4 backgroundArgs; // VkDispatchIndirectCommand for the background pass over them
 };
 
 #ifdef __cplusplus
@@ -81,7 +79,7 @@ static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 32);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
-static_assert(sizeof(Counters) == 96);
+static_assert(sizeof(Counters) == 64);
 } // namespace vkshade::gpu
 #endif
 
