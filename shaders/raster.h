@@ -214,6 +214,9 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
     const bool peel = kTriangles == kPeelTriangles;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
+    // The bounds of the pixels that reached the depth test: their tiles are
+    // flagged once, after the walk, rather than a store per pixel.
+    ivec2 lo = ivec2(0x7fffffff), hi = ivec2(-1);
     for (int y = rect.y; y <= rect.w; ++y) {
         EdgeRow r = edgeRow(s, y, rect.x);
         float dy = float(y) + 0.5 - s.depthOrigin.y;
@@ -234,18 +237,25 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
                 if (bits >= visibilityWords[2u * index + 1u]) continue; // at or behind the opaque surface
                 if (!firstLayer && key <= prevKeys[index]) continue;    // peeled already
                 if (key < layerKeys[index]) atomicMin(layerKeys[index], key);
-                peelState.found.x = 1u;
-                tileFlags[(uint(y) - push.bandFirst) / kTileSize * frame.size.z + uint(x) / kTileSize] = 1u;
+                lo = min(lo, ivec2(x, y));
+                hi = max(hi, ivec2(x, y));
                 continue;
             }
             // A plain read of the depth word first: values only decrease, so a
             // stale read can only cost an atomic, never skip a winning one.
             if (bits > visibilityWords[2u * index + 1u]) continue;
             atomicMin(visibility[index], (uint64_t(bits) << 32) | uint64_t(tri));
-            // The pixel's tile holds a triangle (every writer stores the same 1).
-            tileFlags[(uint(y) - push.bandFirst) / kTileSize * frame.size.z + uint(x) / kTileSize] = 1u;
+            lo = min(lo, ivec2(x, y));
+            hi = max(hi, ivec2(x, y));
         }
     }
+    if (hi.x < 0) return;
+    if (peel) peelState.found.x = 1u;
+    // Those pixels' tiles hold a triangle (every writer stores the same 1).
+    uvec2 t0 = uvec2(lo.x, uint(lo.y) - push.bandFirst) / kTileSize,
+          t1 = uvec2(hi.x, uint(hi.y) - push.bandFirst) / kTileSize;
+    for (uint ty = t0.y; ty <= t1.y; ++ty)
+        for (uint tx = t0.x; tx <= t1.x; ++tx) tileFlags[ty * frame.size.z + tx] = 1u;
 }
 
 #endif
