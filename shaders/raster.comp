@@ -19,7 +19,7 @@ void main() {
     if (((item.y & kClippedItem) != 0u) != kClipping) return;
     uvec4 tri = triangles[item.x];
     Setup s;
-    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) return;
+    if (!setupTriangle(tri, s)) return;
     ivec2 tile = ivec2(item.y & 0xffffu, (item.y & ~kClippedItem) >> 16) * int(kTileSize);
     ivec4 rect = ivec4(max(s.bounds.xy, tile), min(s.bounds.zw, tile + int(kTileSize) - 1));
     rasterizeRect(s, push.base + item.x, rect);

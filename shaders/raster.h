@@ -62,14 +62,28 @@ void clipAgainst(inout Polygon p, int k) {
     p = o;
 }
 
-// Set by clipTriangle in a pipeline without clipping (kClipping false): the
+// Set by setupTriangle in a pipeline without clipping (kClipping false): the
 // triangle needs clipping and was left for the clip pass.
 bool gNeedsClipping = false;
 
-// Clips the triangle; false when nothing of it can reach the image (or, with
-// kClipping false, when it needs clipping: gNeedsClipping).
+// A vertex's outcode: bit k when it is outside plane k of planeDistance
+// (0-9), kOutcodeInvalid when a clip coordinate or a distance is infinite
+// or NaN (a vertex whose coordinates overflowed float has no position).
+const uint kOutcodeInvalid = 1u << 10;
+const uint kOutcodeClipPlanes = 0x3fu; // planes 0-5: near, far and the guard band
+uint vertexOutcode(vec4 c) {
+    if (any(isinf(c)) || any(isnan(c))) return kOutcodeInvalid;
+    uint o = 0u;
+    for (int k = 0; k < 10; ++k) {
+        float d = planeDistance(c, k);
+        if (d < 0.0) o |= 1u << k;
+        if (!(d == d)) o |= kOutcodeInvalid;
+    }
+    return o;
+}
+
+// Clips the triangle; false when nothing of it can reach the image.
 bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
-    gNeedsClipping = false;
     p.n = 3;
     p.clip[0] = c0; p.clip[1] = c1; p.clip[2] = c2;
     p.bary[0] = vec3(1, 0, 0); p.bary[1] = vec3(0, 1, 0); p.bary[2] = vec3(0, 0, 1);
@@ -83,10 +97,6 @@ bool clipTriangle(vec4 c0, vec4 c1, vec4 c2, out Polygon p) {
         if (d0 < 0.0 && d1 < 0.0 && d2 < 0.0) return false; // wholly outside one plane
         if (k < 6 && (d0 < 0.0 || d1 < 0.0 || d2 < 0.0)) outside |= 1u << k;
         if (!(d0 == d0 && d1 == d1 && d2 == d2)) return false; // NaN
-    }
-    if (!kClipping) {
-        gNeedsClipping = outside != 0u;
-        return !gNeedsClipping;
     }
     // Only the planes the triangle crosses, as a loop: lavapipe runs both sides
     // of a branch under a lane mask, but leaves a loop once no lane iterates.
@@ -106,6 +116,15 @@ ivec2 snapWindow(vec4 c) {
     return ivec2(roundEven(win * float(kSubpixelOne)));
 }
 
+// The vertex pass's projection of a vertex (VertexOut.window): its snapped
+// window position, NDC depth bits and outcode, once per vertex rather than
+// once per triangle that shares it. Meaningful only for a vertex inside the
+// near, far and guard-band planes, which is all the setup pass without
+// clipping takes from it.
+ivec4 projectVertex(vec4 c) {
+    return ivec4(snapWindow(c), floatBitsToInt(c.z / c.w), int(vertexOutcode(c)));
+}
+
 struct Setup {
     int n;
     ivec2 v[kMaxPolygon]; // snapped window positions, ordered so the signed area is positive
@@ -116,22 +135,37 @@ struct Setup {
 
 int floorShift8(int v) { return v >> 8; } // floor(v / 256): arithmetic shift
 
-// Clip, project, snap, cull and bound one triangle. False when it covers
-// nothing: clipped away, zero area after snapping, culled, or off the image
-// band (push.bandFirst, push.bandRows).
-bool setupTriangle(vec4 c0, vec4 c1, vec4 c2, out Setup s) {
-    Polygon p;
+// Clip, project, snap, cull and bound triangle `tri` (vertex indices). False
+// when it covers nothing: clipped away, zero area after snapping, culled, or
+// off the image band (push.bandFirst, push.bandRows). Without clipping
+// (kClipping false) the corners come from the vertex pass's projection, and a
+// triangle that crosses the near, far or guard-band planes is left for the
+// clip pass (gNeedsClipping); the polygon is then the triangle, and its
+// constant 3 corners let every loop unroll and the arrays stay in registers.
+bool setupTriangle(uvec4 tri, out Setup s) {
     s.n = 0;
-    if (!clipTriangle(c0, c1, c2, p)) return false;
-    // Without clipping the polygon is the triangle: a constant 3 lets the
-    // compiler unroll every loop and keep the arrays in registers.
-    int n = kClipping ? p.n : 3;
-    s.n = n;
+    gNeedsClipping = false;
+    int n = 3;
     float z[kMaxPolygon];
-    for (int k = 0; k < n; ++k) {
-        s.v[k] = snapWindow(p.clip[k]);
-        z[k] = p.clip[k].z / p.clip[k].w;
+    if (kClipping) {
+        Polygon p;
+        if (!clipTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, p)) return false;
+        n = p.n;
+        for (int k = 0; k < n; ++k) {
+            s.v[k] = snapWindow(p.clip[k]);
+            z[k] = p.clip[k].z / p.clip[k].w;
+        }
+    } else {
+        ivec4 w0 = vertexOut[tri.x].window, w1 = vertexOut[tri.y].window, w2 = vertexOut[tri.z].window;
+        uint any = uint(w0.w | w1.w | w2.w);
+        // Invalid, or wholly outside one plane: the same rejections as clipTriangle's.
+        if ((any & kOutcodeInvalid) != 0u || uint(w0.w & w1.w & w2.w) != 0u) return false;
+        gNeedsClipping = (any & kOutcodeClipPlanes) != 0u;
+        if (gNeedsClipping) return false;
+        s.v[0] = w0.xy; s.v[1] = w1.xy; s.v[2] = w2.xy;
+        z[0] = intBitsToFloat(w0.z); z[1] = intBitsToFloat(w1.z); z[2] = intBitsToFloat(w2.z);
     }
+    s.n = n;
     // Twice the signed area in 1/256^2 pixel units (y down): < 0 is counter-clockwise
     // as the viewer sees it, i.e. front-facing (Vulkan's positive area).
     int64_t area = 0;

@@ -21,7 +21,7 @@ void setupOne(uint t) {
         return;
     }
     Setup s;
-    if (!setupTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, s)) {
+    if (!setupTriangle(tri, s)) {
         if (gNeedsClipping) clipList[atomicAdd(counters.clipCount, 1u)] = t; // at most once per triangle
         return;
     }

@@ -10,6 +10,7 @@
 namespace vkshade::gpu {
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
+using ivec4 = glm::ivec4;
 using mat4 = glm::mat4;
 #endif
 
@@ -58,6 +59,7 @@ struct FastPhongCounts {
 struct VertexOut {
     vec4 clip;  // clip-space position
     vec4 color; // xyz: Gouraud intensity (lighting at the vertex)
+    ivec4 window; // raster.h's projectVertex: snapped window x, y; NDC depth bits; outcode
 };
 
 struct Counters {
@@ -76,7 +78,7 @@ static_assert(sizeof(LightGpu) == 64);
 // The uniform light array must fit the 16 KiB maxUniformBufferRange every device has.
 static_assert(kMaxUniformLights * sizeof(LightGpu) <= 16384);
 static_assert(sizeof(ItemGpu) == 64);
-static_assert(sizeof(VertexOut) == 32);
+static_assert(sizeof(VertexOut) == 48);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
 static_assert(sizeof(Counters) == 64);

@@ -4,6 +4,7 @@
 // the lighting model at the vertex with its normal and position.
 #include "bindings.h"
 #include "lighting.h"
+#include "raster.h"
 
 layout(local_size_x_id = 0) in;
 
@@ -16,6 +17,8 @@ void main() {
         ItemGpu m = items[floatBitsToUint(p.w)];
         if (itemModel(m) == kShadingGouraud) color = lightingModel(p.xyz, normals[i].xyz, m);
     }
-    vertexOut[i].clip = frame.viewProj * vec4(p.xyz, 1.0);
+    vec4 clip = frame.viewProj * vec4(p.xyz, 1.0);
+    vertexOut[i].clip = clip;
     vertexOut[i].color = vec4(color, 1.0);
+    vertexOut[i].window = projectVertex(clip);
 }

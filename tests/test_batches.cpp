@@ -117,11 +117,11 @@ TEST(Batches, EmptyGeometryIsOneEmptyBatch) {
 
 TEST(Batches, LimitsFromBufferBytes) {
     // lavapipe: 128 MiB per storage buffer; the compute backend's largest
-    // per-vertex element is VertexOut (32 bytes), per-triangle a uvec4 (16).
-    BatchLimits l = batchLimits(128u << 20, 32, 16, 0);
-    EXPECT_EQ(l.maxVertices, (128u << 20) / 32);
+    // per-vertex element is VertexOut (48 bytes), per-triangle a uvec4 (16).
+    BatchLimits l = batchLimits(128u << 20, 48, 16, 0);
+    EXPECT_EQ(l.maxVertices, (128u << 20) / 48);
     EXPECT_EQ(l.maxTriangles, (128u << 20) / 16);
-    EXPECT_EQ(batchLimits(128u << 20, 32, 16, 1000).maxTriangles, 1000u);
+    EXPECT_EQ(batchLimits(128u << 20, 48, 16, 1000).maxTriangles, 1000u);
     EXPECT_EQ(batchLimits(16, 32, 16, 0).maxVertices, 3u) << "a batch holds at least one triangle";
 }
 
