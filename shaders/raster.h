@@ -234,6 +234,22 @@ EdgeRow edgeRow(Setup s, int y, int x0) {
     return r;
 }
 
+// Whether some pixel centre of `rect` can pass every edge test: each edge
+// function is linear, so its largest value over the rectangle is at the
+// corner the edge faces; false rejects the whole rectangle exactly.
+bool rectMayCover(Setup s, ivec4 rect) {
+    int n = kClipping ? s.n : 3; // see setupTriangle
+    for (int k = 0; k < n; ++k) {
+        ivec2 a = s.v[k], b = s.v[k + 1 == n ? 0 : k + 1];
+        int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
+        bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        int64_t px = int64_t(dy < 0 ? rect.z : rect.x) * kSubpixelOne + kSubpixelOne / 2;
+        int64_t py = int64_t(dx > 0 ? rect.w : rect.y) * kSubpixelOne + kSubpixelOne / 2;
+        if (dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1) < 0) return false;
+    }
+    return true;
+}
+
 // Depth test of every covered pixel of `rect` against the visibility buffer:
 // the key (depth bits << 32 | triangle) makes the smallest depth win and, on
 // equal depth, the triangle that comes first. Depth >= 1 is not drawn.

@@ -40,14 +40,19 @@ void setupOne(uint t) {
         rasterizeRect(s, push.base + t, s.bounds);
         return;
     }
+    // The tiles of the bounds that the triangle reaches (about half of a
+    // large triangle's bounds are outside it): one item each. The count may
+    // exceed the list's capacity; the host then refits and renders again.
     uvec2 tile0 = uvec2(s.bounds.xy) / kTileSize, tile1 = uvec2(s.bounds.zw) / kTileSize;
     uint across = tile1.x - tile0.x + 1u;
     uint count = across * (tile1.y - tile0.y + 1u);
-    uint base = atomicAdd(counters.workCount, count);
     uint capacity = frame.counts.w;
-    for (uint k = 0u; k < count && base + k < capacity; ++k) {
+    for (uint k = 0u; k < count; ++k) {
         uvec2 tile = tile0 + uvec2(k % across, k / across);
-        work[base + k] = uvec2(t, tile.x | (tile.y << 16) | (kClipping ? kClippedItem : 0u));
+        ivec2 corner = ivec2(tile * kTileSize);
+        if (!rectMayCover(s, ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1)))) continue;
+        uint slot = atomicAdd(counters.workCount, 1u);
+        if (slot < capacity) work[slot] = uvec2(t, tile.x | (tile.y << 16) | (kClipping ? kClippedItem : 0u));
     }
 }
 
