@@ -84,6 +84,7 @@ struct PassPush {
     std::uint32_t bandFirst = 0; // compute: the image band's first row
     std::uint32_t bandRows = 0;  // and its rows
     std::uint32_t range = 0;     // compute: the setup range (transparency's lists)
+    std::uint32_t batch = 0;     // compute setup: triangles per invocation
 };
 
 // The uniform block, draw items and lights of one frame.

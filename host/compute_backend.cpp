@@ -375,7 +375,10 @@ private:
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.setup->pipeline);
             vkCmdDispatchIndirect(cmd, peelArgs_.buffer, VkDeviceSize(r) * sizeof(glm::uvec4));
         } else {
-            run1D(cmd, *p.setup, setupPush, (std::uint64_t(range.count) + kSetupBatch - 1) / kSetupBatch);
+            PassPush push = setupPush;
+            const std::uint64_t perGroup = std::uint64_t(kSetupMinGroups) * kGroupSize1D;
+            push.batch = std::uint32_t(std::clamp<std::uint64_t>((range.count + perGroup - 1) / perGroup, 1, kSetupBatch));
+            run1D(cmd, *p.setup, push, (std::uint64_t(range.count) + push.batch - 1) / push.batch);
         }
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "setup");

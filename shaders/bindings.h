@@ -54,6 +54,7 @@ layout(push_constant) uniform Push {
     uint bandFirst; // the image band this frame pass works on: its first row
     uint bandRows;  // and its rows (the visibility and colour buffers hold these rows only)
     uint range;     // setup and peel args: the setup range (transparency's per-range lists)
+    uint batch;     // setup: triangles per invocation (at most kSetupBatch)
 } push;
 
 // Specialization constant 2: kFrameModelAny, or the shading model of every

@@ -39,8 +39,11 @@ VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 // 16K pixels, well inside lavapipe's ~65K loop iterations an invocation.
 VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 
-// Triangles one setup invocation handles in turn (amortises its fixed cost).
+// Triangles one setup invocation handles in turn (amortises its fixed cost),
+// at most; fewer when that would leave fewer than kSetupMinGroups workgroups
+// (lavapipe runs a workgroup on one thread).
 VKSHADE_CONST(uint, kSetupBatch, 16u);
+VKSHADE_CONST(uint, kSetupMinGroups, 32u);
 
 // Shade pass flag: this dispatch also writes the background of uncovered pixels
 // (the first batch's; every batch shades the pixels its own triangles won).

@@ -1,6 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Setup pass, kSetupBatch triangles per invocation: cull, snap and bound it
+// Setup pass, push.batch triangles per invocation: cull, snap and bound it
 // (a triangle that needs clipping goes to the clip list, and the same code
 // with clipping runs over that list as the clip pass);
 // evaluate flat shading once at the facet's centroid; rasterize a small
@@ -71,6 +71,6 @@ void main() {
         if (i < peelState.count[push.range]) setupOne(transparentList[push.base + push.first + i]);
         return;
     }
-    uint first = linearIndex() * kSetupBatch;
-    for (uint k = 0u; k < kSetupBatch && first + k < push.count; ++k) setupOne(push.first + first + k);
+    uint first = linearIndex() * push.batch;
+    for (uint k = 0u; k < push.batch && first + k < push.count; ++k) setupOne(push.first + first + k);
 }
