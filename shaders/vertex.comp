@@ -12,13 +12,14 @@ void main() {
     uint i = linearIndex();
     if (i >= push.count) return;
     vec4 p = positions[i];
-    vec3 color = vec3(0.0);
-    if (kFrameModel == kFrameModelAny || kFrameModel == kShadingGouraud) {
+    // The colour only where an item may be Gouraud-shaded (only its shade pass reads it).
+    if (frameMayUse(kShadingGouraud)) {
+        vec3 color = vec3(0.0);
         ItemGpu m = items[floatBitsToUint(p.w)];
         if (itemModel(m) == kShadingGouraud) color = lightingModel(p.xyz, normals[i].xyz, m);
+        vertexOut[i].color = vec4(color, 1.0);
     }
     vec4 clip = frame.viewProj * vec4(p.xyz, 1.0);
     vertexOut[i].clip = clip;
-    vertexOut[i].color = vec4(color, 1.0);
     vertexOut[i].window = projectVertex(clip);
 }
