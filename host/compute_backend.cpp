@@ -105,7 +105,7 @@ public:
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
                                 moveTiles[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeysTiles};
             vk::createComputeProgram(moveKeys_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, move);
-            vk::createComputeProgram(moveKeysTiles_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+            vk::createComputeProgram(moveKeysTiles_, ctx, layout_, kSpv_shade_comp, kTileSize, kTileSize,
                                      moveTiles);
             const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
             vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
@@ -221,6 +221,8 @@ private:
     // with the background before (the fast path), or over every pixel (the
     // reference, with the other specializations).
     bool shadeByTiles() const { return split_.specializeModels; }
+    // Over tiles, a workgroup is one 16x16 tile; over every pixel, 8x8 pixels.
+    std::uint32_t shadeGroupSize() const { return shadeByTiles() ? kTileSize : kGroupSize2D; }
 
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
@@ -262,12 +264,12 @@ private:
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (!p.shade[wireframe].pipeline)
-            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(),
                                      shadeSpec);
         const std::uint32_t layerSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u};
         if (transparency && !p.layer[wireframe].pipeline)
-            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
+            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(),
                                      layerSpec);
         return p;
     }

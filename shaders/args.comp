@@ -20,6 +20,6 @@ void main() {
     counters.rasterGroups = (items + kGroupSize1D - 1u) / kGroupSize1D;
     counters.rasterArgs = dispatchFor(items);
     counters.clipArgs = dispatchFor(counters.clipCount);
-    // Four 8x8 workgroups per covered 16x16 tile (shade.comp).
-    counters.shadeArgs = dispatchFor(counters.tileCount * 4u * kGroupSize1D);
+    // A 16x16 workgroup per covered tile (shade.comp).
+    counters.shadeArgs = dispatchFor(counters.tileCount * kGroupSize1D);
 }

@@ -129,17 +129,16 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
 void main() {
     // Rows of the image band (push.bandFirst, push.bandRows); its buffers start at its first row.
     // Every pixel: a 2D dispatch over the band. Covered
-    // tiles: four 8x8 workgroups per tile of the tile list (an indirect
+    // tiles: one 16x16 workgroup per tile of the tile list (an indirect
     // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
     uvec2 local = gl_GlobalInvocationID.xy;
     const bool layer = kShadeMode == kShadeLayer || kShadeMode == kShadeLayerTiles;
     if (kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles ||
         kShadeMode == kShadeMoveKeysTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
-        if (group >= 4u * counters.tileCount) return;
-        uint tile = tileList[group / 4u];
-        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize +
-                uvec2(group % 2u, (group / 2u) % 2u) * kGroupSize2D + gl_LocalInvocationID.xy;
+        if (group >= counters.tileCount) return;
+        uint tile = tileList[group];
+        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + gl_LocalInvocationID.xy;
     }
     ivec2 pixel = ivec2(local) + ivec2(0, int(push.bandFirst));
     if (pixel.x >= int(frame.size.x) || local.y >= push.bandRows) return;
