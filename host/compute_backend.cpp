@@ -35,8 +35,9 @@ constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
     return t;
 }();
 
-// Bytes of per-pixel intermediates: visibility (8) and linear colour (16).
-constexpr std::size_t kBytesPerPixel = 8 + 16;
+// Bytes of per-pixel intermediates: visibility (8), linear colour (16) and
+// the list of pixels left to the homogeneous shade pass (4).
+constexpr std::size_t kBytesPerPixel = 8 + 16 + 4;
 // And with transparency: the accumulation (16) and two layers of keys (8 each).
 constexpr std::size_t kTransparencyBytesPerPixel = 16 + 8 + 8;
 // The work list grows to fit a frame's (triangle, tile) items, up to this many
@@ -202,6 +203,7 @@ public:
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
                                   uniformLights_.size + image_.size + tileFlags_.size + tileList_.size +
+                                  homogeneousList_.size +
                                   fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size +
                                   transparentList_.size + peelState_.size + peelArgs_.size;
         stats.deviceBytes = stats.geometryBytes + stats.intermediateBytes;
@@ -214,6 +216,7 @@ private:
         vk::Program vertex, setup, clip;
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
+        vk::Program homogeneous[2]; // the pixels the covered-tile shade pass left (kShadeHomogeneous)
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
     };
 
@@ -266,6 +269,10 @@ private:
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(),
                                      shadeSpec);
+        const std::uint32_t homogeneousSpec[] = {model, 1, 1, lighting, kShadeHomogeneous, wireframe ? 1u : 0u};
+        if (shadeByTiles() && !p.homogeneous[wireframe].pipeline)
+            vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
+                                     homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u};
         if (transparency && !p.layer[wireframe].pipeline)
@@ -493,10 +500,25 @@ private:
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
             const vk::Program& shade = passes.shade[wireframe];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade.pipeline);
-            if (shadeByTiles())
+            if (shadeByTiles()) {
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
-            else
+                // The pixels it left for the homogeneous interpolation, then
+                // their count emptied for the next batch.
+                passBarrier(cmd);
+                recordArgs(cmd, indirectPush(batch.firstTriangle, bandFirst, bandRows));
+                vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.homogeneous[wireframe].pipeline);
+                vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, homogeneousArgs));
+                computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                               VK_PIPELINE_STAGE_TRANSFER_BIT);
+                vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, homogeneous), sizeof(glm::uvec4), 0u);
+                computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                               VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            } else {
                 vk::dispatch2D(cmd, shade, width_, bandRows);
+            }
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);
             vk::timerMark(timer_, cmd, "shade");
@@ -570,12 +592,14 @@ private:
         vk::destroyBuffer(image_, ctx_);
         vk::destroyBuffer(tileFlags_, ctx_);
         vk::destroyBuffer(tileList_, ctx_);
+        vk::destroyBuffer(homogeneousList_, ctx_);
         for (vk::Buffer* b : {&accum_, &layerKeys_, &prevKeys_}) vk::destroyBuffer(*b, ctx_); // made again when needed
         width_ = height_ = bandRows_ = 0; // until every buffer exists
         descriptorsDirty_ = true;
         const std::size_t pixels = std::size_t(width) * rows;
         vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(homogeneousList_, ctx_, pixels * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         if (banded) vk::createBuffer(image_, ctx_, row * height, 0, vk::MemoryUse::Device);
         const std::size_t tiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize);
         vk::createBuffer(tileFlags_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
@@ -767,6 +791,7 @@ private:
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileList] = &tileList_;
+            b[kBindingHomogeneous] = &homogeneousList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
             // Transparency's buffers, or the visibility buffer in their place until a frame needs them.
             b[kBindingAccum] = accum_.buffer ? &accum_ : &visibility_;
@@ -783,7 +808,8 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &accum_, &layerKeys_, &prevKeys_,
+                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &homogeneousList_, &accum_,
+                              &layerKeys_, &prevKeys_,
                               &transparentList_, &peelState_, &peelArgs_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
@@ -792,7 +818,8 @@ private:
             for (auto& byLighting : byModel)
                 for (ModelPasses& m : byLighting)
                     for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.layer[0],
-                                           &m.layer[1], &m.peelSetup, &m.peelClip})
+                                           &m.layer[1], &m.homogeneous[0], &m.homogeneous[1], &m.peelSetup,
+                                           &m.peelClip})
                         vk::destroyProgram(*p, ctx_);
         for (vk::Program* p :
              {&args_, &raster_, &rasterClipped_, &tiles_, &rasterPeel_, &rasterPeelClipped_, &composite_,
@@ -823,6 +850,7 @@ private:
     vk::Buffer accum_, layerKeys_, prevKeys_; // transparency, per pixel of a band (once a frame has it)
     // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
     vk::Buffer transparentList_, peelState_, peelArgs_;
+    vk::Buffer homogeneousList_; // uint per pixel of a band (kBindingHomogeneous)
     vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)

@@ -22,4 +22,5 @@ void main() {
     counters.clipArgs = dispatchFor(counters.clipCount);
     // A 16x16 workgroup per covered tile (shade.comp).
     counters.shadeArgs = dispatchFor(counters.tileCount * kGroupSize1D);
+    counters.homogeneousArgs = dispatchFor(counters.homogeneous.x);
 }

@@ -43,6 +43,7 @@ layout(set = 0, binding = kBindingPeel, std430) buffer PeelState {
     uint count[]; // per setup range: its transparent triangles
 } peelState;
 layout(set = 0, binding = kBindingPeelArgs, std430) buffer PeelArgs { uvec4 peelArgs[]; };
+layout(set = 0, binding = kBindingHomogeneous, std430) buffer HomogeneousList { uint homogeneousList[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {

@@ -122,7 +122,11 @@ VKSHADE_CONST(uint, kBindingPrevKeys, 19u);
 VKSHADE_CONST(uint, kBindingTransparentList, 20u); // uint per triangle: each range's transparent ones
 VKSHADE_CONST(uint, kBindingPeel, 21u);            // uvec4 found, then uint per setup range
 VKSHADE_CONST(uint, kBindingPeelArgs, 22u);        // VkDispatchIndirectCommand (uvec4) per setup range
-VKSHADE_CONST(uint, kBindingCount, 23u);
+// The shade pass over covered tiles leaves the pixels that need the
+// homogeneous interpolation (a corner at or behind the eye, or no scanline
+// crossing) to a pass of their own: uint per pixel of the band, its index.
+VKSHADE_CONST(uint, kBindingHomogeneous, 23u);
+VKSHADE_CONST(uint, kBindingCount, 24u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);
@@ -151,6 +155,9 @@ VKSHADE_CONST(uint, kShadeLayerTiles, 5u);
 // every pixel, or over the tiles the peel flagged.
 VKSHADE_CONST(uint, kShadeMoveKeys, 6u);
 VKSHADE_CONST(uint, kShadeMoveKeysTiles, 7u);
+// The pixels the covered-tile pass listed for the homogeneous interpolation
+// (one invocation each, an indirect dispatch).
+VKSHADE_CONST(uint, kShadeHomogeneous, 8u);
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

@@ -21,6 +21,13 @@ layout(constant_id = 6) const uint kShadeMode = kShadeEveryPixel;
 // Specialization constant 7: the wireframe overlay (debug.h) over every model.
 layout(constant_id = 7) const bool kWireframe = false;
 
+// The covered-tile pass has no homogeneous interpolation code (lavapipe
+// would pay for it at every pixel: Gouraud's shade pass at 1920x1080 took
+// 14.3 ms with it, 12.5 without); it lists the pixels that need it
+// (gHomogeneous) for the kShadeHomogeneous pass, which has it.
+const bool kDeferHomogeneous = kShadeMode == kShadeCoveredTiles;
+bool gHomogeneous = false;
+
 // The vertex values of the original triangle's corner with this vertex and
 // unit vector (corner k: the k-th basis vector).
 Varying cornerValue(uint vertex, vec3 basis, uint shading) {
@@ -121,8 +128,12 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
     }
     // A loop, not a branch, so that lavapipe skips it when no lane needs it.
     uint homogeneous = !inFront || x4 > x5 ? 1u : 0u;
-    for (uint once = 0u; once < homogeneous; ++once)
-        r = homogeneousInterpolate(c0, c1, c2, A0, A1, A2, pixel, perspective);
+    if (kDeferHomogeneous) {
+        gHomogeneous = homogeneous != 0u;
+    } else {
+        for (uint once = 0u; once < homogeneous; ++once)
+            r = homogeneousInterpolate(c0, c1, c2, A0, A1, A2, pixel, perspective);
+    }
     return r;
 }
 
@@ -139,6 +150,12 @@ void main() {
         if (group >= counters.tileCount) return;
         uint tile = tileList[group];
         local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + gl_LocalInvocationID.xy;
+    }
+    if (kShadeMode == kShadeHomogeneous) { // a pixel the covered-tile pass listed
+        uint i = linearIndex();
+        if (i >= counters.homogeneous.x) return;
+        uint listed = homogeneousList[i];
+        local = uvec2(listed % frame.size.x, listed / frame.size.x);
     }
     ivec2 pixel = ivec2(local) + ivec2(0, int(push.bandFirst));
     if (pixel.x >= int(frame.size.x) || local.y >= push.bandRows) return;
@@ -191,6 +208,10 @@ void main() {
         if (mayInterpolate) {
             for (uint once = 0u; once < interpolated; ++once) {
                 Varying v = interpolatePixel(tri, shading, pixel);
+                if (kDeferHomogeneous && gHomogeneous) { // left to the homogeneous pass
+                    homogeneousList[atomicAdd(counters.homogeneous.x, 1u)] = index;
+                    continue;
+                }
                 if (shading == kShadingGouraud) color = v.a;
                 if (frameMayUse(kShadingNormals))
                     for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal)
@@ -212,6 +233,7 @@ void main() {
             color = wireframeOverlay(color, vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip,
                                      vec2(pixel) + 0.5);
     }
+    if (kDeferHomogeneous && gHomogeneous) return;
     if (layer) { // front to back: C += T (1 - kt) I, T *= kt
         vec4 a = accum[index];
         float T = 1.0 - a.w;

@@ -70,6 +70,8 @@ struct Counters {
     uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
     uvec4 clipArgs;    // VkDispatchIndirectCommand for the clip pass
     uvec4 shadeArgs;   // VkDispatchIndirectCommand for the shade pass over covered tiles
+    uvec4 homogeneous; // x: pixels the shade pass listed for the homogeneous pass (homogeneousList)
+    uvec4 homogeneousArgs; // VkDispatchIndirectCommand for that pass
 };
 
 #ifdef __cplusplus
@@ -81,7 +83,7 @@ static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 48);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
-static_assert(sizeof(Counters) == 64);
+static_assert(sizeof(Counters) == 96);
 } // namespace vkshade::gpu
 #endif
 

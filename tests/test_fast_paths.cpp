@@ -67,6 +67,36 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// Triangles with a corner behind the eye have no window-space corners: the
+// covered-tile shade pass leaves their pixels to the homogeneous pass, which
+// must give the reference passes' bits (the reference interpolates them inline).
+TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    MeshPart behind;
+    behind.positions = {{-1.5f, -1.0f, 0.0f}, {1.5f, -1.0f, 0.0f}, {0.2f, 0.4f, 6.0f}, // the eye is at z = 3
+                        {-0.8f, 0.3f, -1.0f}, {-0.3f, 1.2f, 5.0f}, {0.9f, 0.6f, -2.0f}};
+    behind.triangles = {{0, 1, 2}, {3, 4, 5}};
+    for (Shading model : {Shading::Gouraud, Shading::Phong, Shading::Normals, Shading::PhongFast})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+            SCOPED_TRACE(std::string(toString(model)) +
+                         (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+            Scene s = basicScene(128, 96, {0.0f, 0.0f, 3.0f});
+            s.interpolation = interpolation;
+            addObject(s, model);
+            const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(behind)});
+            const FrameParams frame = frameFromScene(s, g);
+            reference.upload(g);
+            fast.upload(g);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test";
+        }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // The lighting features a frame uses (a spot light, a Blinn material,
 // two-sided lighting) specialize the passes too: the same bits as the passes
 // that carry every feature, in each model, each feature alone and all three.
