@@ -267,17 +267,20 @@ private:
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (!p.shade[wireframe].pipeline)
-            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(),
-                                     shadeSpec);
+            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
+                                     shadeGroupSize(), shadeSpec);
+        // Only models that interpolate can leave pixels to the homogeneous pass.
+        const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
+                                  model == kShadingNormals || model == kShadingPhongFast;
         const std::uint32_t homogeneousSpec[] = {model, 1, 1, lighting, kShadeHomogeneous, wireframe ? 1u : 0u};
-        if (shadeByTiles() && !p.homogeneous[wireframe].pipeline)
+        if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u};
         if (transparency && !p.layer[wireframe].pipeline)
-            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(),
-                                     layerSpec);
+            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
+                                     shadeGroupSize(), layerSpec);
         return p;
     }
 
@@ -502,12 +505,16 @@ private:
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade.pipeline);
             if (shadeByTiles()) {
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
-                // The pixels it left for the homogeneous interpolation, then
-                // their count emptied for the next batch.
+            } else {
+                vk::dispatch2D(cmd, shade, width_, bandRows);
+            }
+            // The pixels the covered-tile pass left for the homogeneous
+            // interpolation, then their count emptied for the next batch.
+            if (const vk::Program& homogeneous = passes.homogeneous[wireframe]; homogeneous.pipeline) {
                 passBarrier(cmd);
                 recordArgs(cmd, indirectPush(batch.firstTriangle, bandFirst, bandRows));
                 vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, passes.homogeneous[wireframe].pipeline);
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, homogeneous.pipeline);
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, homogeneousArgs));
                 computeBarrier(cmd, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
                                VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
@@ -516,8 +523,6 @@ private:
                 computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
                                VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-            } else {
-                vk::dispatch2D(cmd, shade, width_, bandRows);
             }
             // Batches write different pixels of one buffer; the validation layer sees one buffer.
             if (b + 1 < geometry_.batches.size()) passBarrier(cmd);

@@ -109,7 +109,7 @@ VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup ran
 VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);
 VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: some triangle covers a pixel
-VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices, then the others' from the end
+VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices
 // Fast Phong (fastphong.comp): phong-fast triangles and fallbacks counted,
 // then one bit per triangle of the geometry (global index): exact Phong.
 VKSHADE_CONST(uint, kBindingFastPhong, 16u);
