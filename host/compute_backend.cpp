@@ -179,7 +179,7 @@ public:
                     vk::timerMark(timer_, cmd, "fastphong");
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
-                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent);
+                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent, shadesPairs(frameModel(f)));
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t passes = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -199,6 +199,7 @@ public:
         stats.batches = geometry_.batches.size();
         stats.setupRanges = ranges_.size();
         stats.bands = bandCount();
+        stats.shadePairs = shadesPairs(frameModel(f));
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
@@ -215,6 +216,7 @@ private:
     struct ModelPasses {
         vk::Program vertex, setup, clip;
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
+        vk::Program shadePairs[2]; // the same, two pixels per invocation (kShadeCoveredPairs)
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
         vk::Program homogeneous[2]; // the pixels the covered-tile shade pass left (kShadeHomogeneous)
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
@@ -226,6 +228,16 @@ private:
     bool shadeByTiles() const { return split_.specializeModels; }
     // Over tiles, a workgroup is one 16x16 tile; over every pixel, 8x8 pixels.
     std::uint32_t shadeGroupSize() const { return shadeByTiles() ? kTileSize : kGroupSize2D; }
+    // Whether the covered-tile pass shades two pixels of a row per invocation
+    // (kShadeCoveredPairs, 8x16 invocations a tile): for one model other than
+    // Phong's, in frames of large triangles. Pairs pay where the two pixels
+    // mostly show one triangle; measured on lavapipe (shade pass, Gouraud,
+    // 1920x1080): the full-screen triangle 41 -> 33 ms, 1K triangles (2,100
+    // pixels each) 13.2 -> 11.6, 256K (8 each) 14.2 -> 15.7.
+    bool shadesPairs(std::uint32_t model) const {
+        return shadeByTiles() && model != kFrameModelAny && model != kShadingPhong && model != kShadingPhongFast &&
+               std::uint64_t(width_) * height_ >= std::uint64_t(kPairMinPixelsPerTriangle) * geometry_.triangleCount;
+    }
 
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
@@ -269,6 +281,10 @@ private:
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
+        const std::uint32_t pairsSpec[] = {model, 1, 1, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u};
+        if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
+            vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
+                                     pairsSpec);
         // Only models that interpolate can leave pixels to the homogeneous pass.
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
@@ -434,8 +450,9 @@ private:
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
     // startTimer: band 0 begins the timer (false when a pass before it has).
+    // pairs: the shade pass is passes.shadePairs (shadesPairs).
     void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer,
-                bool transparency) {
+                bool transparency, bool pairs) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -501,7 +518,7 @@ private:
                              b == 0 && !shadeByTiles() ? kShadeBackground : 0u, bandFirst, bandRows};
             if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            const vk::Program& shade = passes.shade[wireframe];
+            const vk::Program& shade = pairs ? passes.shadePairs[wireframe] : passes.shade[wireframe];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade.pipeline);
             if (shadeByTiles()) {
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
@@ -822,7 +839,8 @@ private:
         for (auto& byModel : passes_)
             for (auto& byLighting : byModel)
                 for (ModelPasses& m : byLighting)
-                    for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.layer[0],
+                    for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+                                           &m.shadePairs[1], &m.layer[0],
                                            &m.layer[1], &m.homogeneous[0], &m.homogeneous[1], &m.peelSetup,
                                            &m.peelClip})
                         vk::destroyProgram(*p, ctx_);

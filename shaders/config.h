@@ -38,6 +38,10 @@ VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 // the same at 256K and 1M. An invocation's 16 triangles then walk at most
 // 16K pixels, well inside lavapipe's ~65K loop iterations an invocation.
 VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
+// The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
+// frames with at least this many pixels per triangle (the compute backend's
+// shadesPairs).
+VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 512u);
 
 // Triangles one setup invocation handles in turn (amortises its fixed cost),
 // at most; fewer when that would leave fewer than kSetupMinGroups workgroups
@@ -158,6 +162,9 @@ VKSHADE_CONST(uint, kShadeMoveKeysTiles, 7u);
 // The pixels the covered-tile pass listed for the homogeneous interpolation
 // (one invocation each, an indirect dispatch).
 VKSHADE_CONST(uint, kShadeHomogeneous, 8u);
+// The covered-tile pass with two pixels of a row per invocation, for frames
+// of large triangles (shade.comp's kPair).
+VKSHADE_CONST(uint, kShadeCoveredPairs, 9u);
 
 #ifdef __cplusplus
 } // namespace vkshade::gpu

@@ -24,9 +24,8 @@ layout(constant_id = 7) const bool kWireframe = false;
 // The covered-tile pass has no homogeneous interpolation code (lavapipe
 // would pay for it at every pixel: Gouraud's shade pass at 1920x1080 took
 // 14.3 ms with it, 12.5 without); it lists the pixels that need it
-// (gHomogeneous) for the kShadeHomogeneous pass, which has it.
-const bool kDeferHomogeneous = kShadeMode == kShadeCoveredTiles;
-bool gHomogeneous = false;
+// for the kShadeHomogeneous pass, which has it.
+const bool kDeferHomogeneous = kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeCoveredPairs;
 
 // The vertex values of the original triangle's corner with this vertex and
 // unit vector (corner k: the k-th basis vector).
@@ -98,18 +97,50 @@ Varying homogeneousInterpolate(vec4 c0, vec4 c1, vec4 c2, Varying A0, Varying A1
     return r;
 }
 
+// What shading a triangle's pixels reads from memory, read once for all the
+// pixels of that triangle an invocation shades: its corners (clip position and
+// the value each carries) when the model interpolates or the wireframe is on.
+struct TriangleData {
+    uvec4 tri;
+    ItemGpu m;
+    uint shading;
+    vec4 c0, c1, c2;
+    Varying A0, A1, A2;
+};
+
+TriangleData loadTriangle(uint t) {
+    TriangleData d;
+    d.tri = triangles[t];
+    d.m = items[d.tri.w];
+    d.shading = itemModel(d.m);
+    const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
+                                frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
+    if (mayInterpolate || kWireframe) {
+        d.c0 = vertexOut[d.tri.x].clip;
+        d.c1 = vertexOut[d.tri.y].clip;
+        d.c2 = vertexOut[d.tri.z].clip;
+    }
+    if (mayInterpolate) {
+        d.A0 = cornerValue(d.tri.x, vec3(1, 0, 0), d.shading);
+        d.A1 = cornerValue(d.tri.y, vec3(0, 1, 0), d.shading);
+        d.A2 = cornerValue(d.tri.z, vec3(0, 0, 1), d.shading);
+    }
+    return d;
+}
+
 // Interpolated value at the pixel centre. The lecture's form: the scanline
 // through the centre crosses two edges of the triangle, giving I4 and I5, and
 // Ip follows along the scanline between them; perspective mode carries V/w and
 // 1/w. The linear function is the same over the whole triangle, so clipping
 // does not change it. A triangle with a vertex at or behind the eye has no
-// window-space corners: it uses the equivalent homogeneous form.
+// window-space corners: it uses the equivalent homogeneous form, or, in the
+// covered-tile passes, leaves the pixel to the homogeneous pass (homogeneous
+// true).
 // (No local arrays here: lavapipe initialises every local array of a shader
 // for each invocation.)
-Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
-    vec4 c0 = vertexOut[tri.x].clip, c1 = vertexOut[tri.y].clip, c2 = vertexOut[tri.z].clip;
-    Varying A0 = cornerValue(tri.x, vec3(1, 0, 0), shading), A1 = cornerValue(tri.y, vec3(0, 1, 0), shading),
-            A2 = cornerValue(tri.z, vec3(0, 0, 1), shading);
+Varying interpolatePixel(TriangleData d, ivec2 pixel, out bool homogeneous) {
+    vec4 c0 = d.c0, c1 = d.c1, c2 = d.c2;
+    Varying A0 = d.A0, A1 = d.A1, A2 = d.A2;
     bool perspective = frame.options.x == kInterpolationPerspective;
     float ys = float(pixel.y) + 0.5, xp = float(pixel.x) + 0.5;
     float x4 = 3.0e38, x5 = -3.0e38;
@@ -126,30 +157,116 @@ Varying interpolatePixel(uvec4 tri, uint shading, ivec2 pixel) {
         r.a /= r.w;
         r.b /= r.w;
     }
+    bool needed = !inFront || x4 > x5;
+    homogeneous = kDeferHomogeneous && needed;
     // A loop, not a branch, so that lavapipe skips it when no lane needs it.
-    uint homogeneous = !inFront || x4 > x5 ? 1u : 0u;
-    if (kDeferHomogeneous) {
-        gHomogeneous = homogeneous != 0u;
-    } else {
-        for (uint once = 0u; once < homogeneous; ++once)
+    if (!kDeferHomogeneous)
+        for (uint once = needed ? 1u : 0u; once > 0u; --once)
             r = homogeneousInterpolate(c0, c1, c2, A0, A1, A2, pixel, perspective);
-    }
     return r;
+}
+
+// The covered-tile pass of a frame of large triangles shades two neighbouring
+// pixels of a row per invocation (kShadeCoveredPairs): a triangle's data is
+// read once for both when they show the same triangle, as they then mostly
+// do; on lavapipe each read is a loop over the SIMD lanes and costs more than
+// the arithmetic. Each pixel's colour comes from the same operations as with
+// one pixel. Where neighbours mostly show different triangles, a pair costs
+// two trips of twice the arithmetic, and the host keeps one pixel per
+// invocation; so it does for Phong, whose lighting is the larger cost.
+const bool kPair = kShadeMode == kShadeCoveredPairs;
+
+// The colours of triangle d at pixel p0 and (kPair) p1, with their visibility
+// keys; h0, h1: the pixel is left to the homogeneous pass.
+void shadeTriangle(TriangleData d, uint64_t key0, uint64_t key1, ivec2 p0, ivec2 p1, out vec3 color0,
+                   out vec3 color1, out bool h0, out bool h1) {
+    uint shading = d.shading;
+    h0 = false;
+    h1 = false;
+    color0 = vec3(0.0);
+    color1 = vec3(0.0);
+    // Each model's code under frameMayUse (folded away in a pipeline for
+    // one model) and, for the passes of any model, in a loop that runs
+    // once or not at all: lavapipe skips a loop no lane enters, not an
+    // untaken branch.
+    if (shading == kShadingConstant) {
+        color0 = d.m.kd.xyz;
+        color1 = color0;
+    }
+    if (frameMayUse(kShadingFlat))
+        for (uint once = shading == kShadingFlat ? 1u : 0u; once > 0u; --once) {
+            color0 = faceColor[uint(key0 & 0xffffffffUL) - push.base].xyz;
+            color1 = color0;
+        }
+    if (frameMayUse(kShadingDepth))
+        for (uint once = shading == kShadingDepth ? 1u : 0u; once > 0u; --once) {
+            color0 = depthColor(uintBitsToFloat(uint(key0 >> 32)));
+            if (kPair) color1 = depthColor(uintBitsToFloat(uint(key1 >> 32)));
+        }
+    if (frameMayUse(kShadingTriangles))
+        for (uint once = shading == kShadingTriangles ? 1u : 0u; once > 0u; --once) {
+            color0 = triangleColor(uint(key0 & 0xffffffffUL));
+            color1 = color0;
+        }
+    // Interpolation, then the per-pixel lighting.
+    const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
+                                frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
+    uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
+                                shading == kShadingPhongFast
+                            ? 1u
+                            : 0u;
+    if (mayInterpolate) {
+        for (uint once = 0u; once < interpolated; ++once) {
+            Varying v0 = interpolatePixel(d, p0, h0), v1;
+            if (kPair) v1 = interpolatePixel(d, p1, h1);
+            if (shading == kShadingGouraud) {
+                color0 = v0.a;
+                color1 = v1.a;
+            }
+            if (frameMayUse(kShadingNormals))
+                for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal) {
+                    color0 = normalColor(safeNormalize(v0.a));
+                    if (kPair) color1 = normalColor(safeNormalize(v1.a));
+                }
+            if (frameMayUse(kShadingPhong))
+                for (uint phong = shading == kShadingPhong ? 1u : 0u; phong > 0u; --phong) {
+                    color0 = lightingModel(v0.b, safeNormalize(v0.a), d.m);
+                    if (kPair) color1 = lightingModel(v1.b, safeNormalize(v1.a), d.m);
+                }
+            if (frameMayUse(kShadingPhongFast)) {
+                for (uint fast = shading == kShadingPhongFast ? 1u : 0u; fast > 0u; --fast) {
+                    uint g = uint(key0 & 0xffffffffUL);
+                    bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
+                    uvec4 tri = d.tri;
+                    vec3 P0 = positions[tri.x].xyz, P1 = positions[tri.y].xyz, P2 = positions[tri.z].xyz;
+                    vec3 N0 = normals[tri.x].xyz, N1 = normals[tri.y].xyz, N2 = normals[tri.z].xyz;
+                    color0 = fastPhongColor(v0.a, P0, P1, P2, N0, N1, N2, d.m, exact);
+                    if (kPair) color1 = fastPhongColor(v1.a, P0, P1, P2, N0, N1, N2, d.m, exact);
+                }
+            }
+        }
+    }
+    if (kWireframe) {
+        color0 = wireframeOverlay(color0, d.c0, d.c1, d.c2, vec2(p0) + 0.5);
+        if (kPair) color1 = wireframeOverlay(color1, d.c0, d.c1, d.c2, vec2(p1) + 0.5);
+    }
 }
 
 void main() {
     // Rows of the image band (push.bandFirst, push.bandRows); its buffers start at its first row.
     // Every pixel: a 2D dispatch over the band. Covered
-    // tiles: one 16x16 workgroup per tile of the tile list (an indirect
-    // dispatch folded into y beyond push.stride / kGroupSize1D groups across).
+    // tiles: one workgroup per tile of the tile list (an indirect dispatch
+    // folded into y beyond push.stride / kGroupSize1D groups across), 16x16
+    // invocations, or 8x16 of two pixels each (kPair).
     uvec2 local = gl_GlobalInvocationID.xy;
     const bool layer = kShadeMode == kShadeLayer || kShadeMode == kShadeLayerTiles;
-    if (kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeLayerTiles ||
+    if (kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeCoveredPairs || kShadeMode == kShadeLayerTiles ||
         kShadeMode == kShadeMoveKeysTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
         if (group >= counters.tileCount) return;
         uint tile = tileList[group];
-        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + gl_LocalInvocationID.xy;
+        uvec2 within = kPair ? gl_LocalInvocationID.xy * uvec2(2, 1) : gl_LocalInvocationID.xy;
+        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + within;
     }
     if (kShadeMode == kShadeHomogeneous) { // a pixel the covered-tile pass listed
         uint i = linearIndex();
@@ -170,75 +287,62 @@ void main() {
         colorOut[index] = vec4(a.xyz + (1.0 - a.w) * colorOut[index].xyz, 1.0);
         return;
     }
-    // A layer pass shades the transparent surface its peel pass found.
-    uint64_t key = layer ? layerKeys[index] : visibility[index];
-    vec3 color = frame.background.xyz;
-    float kt = 0.0;
+    // A layer pass shades the transparent surface its peel pass found; the
+    // second pixel of a pair is the next one of the row, if the row has it.
+    ivec2 pixel1 = pixel + ivec2(1, 0);
+    bool second = kPair && pixel1.x < int(frame.size.x);
+    uint64_t key0 = layer ? layerKeys[index] : visibility[index], key1 = ~uint64_t(0);
+    if (kPair) key1 = visibility[second ? index + 1u : index];
     // One dispatch per batch: it shades the pixels its triangles won (and, for
     // the first batch, the uncovered ones); the other pixels belong to others.
-    uint t = uint(key & 0xffffffffUL) - push.base;
-    if (key == ~uint64_t(0) ? (push.flags & kShadeBackground) == 0u : t >= push.count) return;
-    if (key != ~uint64_t(0)) {
-        uvec4 tri = triangles[t];
-        ItemGpu m = items[tri.w];
-        kt = m.kd.w;
-        uint shading = itemModel(m);
-        // Each model's code under frameMayUse (folded away in a pipeline for
-        // one model) and, for the passes of any model, in a loop that runs
-        // once or not at all: lavapipe skips a loop no lane enters, not an
-        // untaken branch.
-        if (shading == kShadingConstant) {
-            color = m.kd.xyz;
-        } else if (frameMayUse(kShadingFlat) && shading == kShadingFlat) {
-            color = faceColor[t].xyz;
-        }
-        if (frameMayUse(kShadingDepth))
-            for (uint once = shading == kShadingDepth ? 1u : 0u; once > 0u; --once)
-                color = depthColor(uintBitsToFloat(uint(key >> 32)));
-        if (frameMayUse(kShadingTriangles))
-            for (uint once = shading == kShadingTriangles ? 1u : 0u; once > 0u; --once)
-                color = triangleColor(uint(key & 0xffffffffUL));
-        // Interpolation, then the per-pixel lighting.
-        const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
-                                    frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
-        uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
-                                    shading == kShadingPhongFast
-                                ? 1u
-                                : 0u;
-        if (mayInterpolate) {
-            for (uint once = 0u; once < interpolated; ++once) {
-                Varying v = interpolatePixel(tri, shading, pixel);
-                if (kDeferHomogeneous && gHomogeneous) { // left to the homogeneous pass
-                    homogeneousList[atomicAdd(counters.homogeneous.x, 1u)] = index;
-                    continue;
-                }
-                if (shading == kShadingGouraud) color = v.a;
-                if (frameMayUse(kShadingNormals))
-                    for (uint normal = shading == kShadingNormals ? 1u : 0u; normal > 0u; --normal)
-                        color = normalColor(safeNormalize(v.a));
-                if (frameMayUse(kShadingPhong))
-                    for (uint phong = shading == kShadingPhong ? 1u : 0u; phong > 0u; --phong)
-                        color = lightingModel(v.b, safeNormalize(v.a), m);
-                if (frameMayUse(kShadingPhongFast)) {
-                    for (uint fast = shading == kShadingPhongFast ? 1u : 0u; fast > 0u; --fast) {
-                        uint g = push.base + t;
-                        bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
-                        color = fastPhongColor(v.a, positions[tri.x].xyz, positions[tri.y].xyz, positions[tri.z].xyz,
-                                               normals[tri.x].xyz, normals[tri.y].xyz, normals[tri.z].xyz, m, exact);
-                    }
-                }
-            }
-        }
-        if (kWireframe)
-            color = wireframeOverlay(color, vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip,
-                                     vec2(pixel) + 0.5);
+    uint t0 = uint(key0 & 0xffffffffUL) - push.base, t1 = uint(key1 & 0xffffffffUL) - push.base;
+    bool background = (push.flags & kShadeBackground) != 0u;
+    bool write0 = key0 == ~uint64_t(0) ? background : t0 < push.count;
+    bool write1 = second && (key1 == ~uint64_t(0) ? background : t1 < push.count);
+    if (!write0 && !write1) return;
+    vec3 color0 = frame.background.xyz, color1 = color0;
+    float kt = 0.0;
+    bool h0 = false, h1 = false;
+    if (!kPair && write0 && key0 != ~uint64_t(0)) {
+        TriangleData d = loadTriangle(t0);
+        vec3 c1;
+        bool g1;
+        shadeTriangle(d, key0, key1, pixel, pixel1, color0, c1, h0, g1);
+        kt = d.m.kd.w;
     }
-    if (kDeferHomogeneous && gHomogeneous) return;
+    // A pair: the pixels still to shade; each trip shades those of one triangle.
+    uint pending = (write0 && key0 != ~uint64_t(0) ? 1u : 0u) | (write1 && key1 != ~uint64_t(0) ? 2u : 0u);
+    while (kPair && pending != 0u) {
+        uint t = (pending & 1u) != 0u ? t0 : t1;
+        uint mine = ((pending & 1u) != 0u && t0 == t ? 1u : 0u) | ((pending & 2u) != 0u && t1 == t ? 2u : 0u);
+        pending &= ~mine;
+        TriangleData d = loadTriangle(t);
+        vec3 c0, c1;
+        bool g0, g1;
+        bool first = (mine & 1u) != 0u; // else the second pixel alone, shaded as the first
+        shadeTriangle(d, first ? key0 : key1, key1, first ? pixel : pixel1, pixel1, c0, c1, g0, g1);
+        if (first) {
+            color0 = c0;
+            h0 = g0;
+        } else {
+            color1 = c0;
+            h1 = g0;
+        }
+        if (mine == 3u) {
+            color1 = c1;
+            h1 = g1;
+        }
+    }
+    if (kDeferHomogeneous) { // left to the homogeneous pass
+        if (h0) homogeneousList[atomicAdd(counters.homogeneous.x, 1u)] = index;
+        if (kPair && h1) homogeneousList[atomicAdd(counters.homogeneous.x, 1u)] = index + 1u;
+    }
     if (layer) { // front to back: C += T (1 - kt) I, T *= kt
         vec4 a = accum[index];
         float T = 1.0 - a.w;
-        accum[index] = vec4(a.xyz + T * (1.0 - kt) * color, 1.0 - T * kt);
+        accum[index] = vec4(a.xyz + T * (1.0 - kt) * color0, 1.0 - T * kt);
         return;
     }
-    colorOut[index] = vec4(color, 1.0);
+    if (write0 && !h0) colorOut[index] = vec4(color0, 1.0);
+    if (kPair && write1 && !h1) colorOut[index + 1u] = vec4(color1, 1.0);
 }

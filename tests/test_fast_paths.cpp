@@ -92,7 +92,44 @@ TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
             Image expected = reference.render(frame), image = fast.render(frame);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
             EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test";
+            // Two triangles: the pixel pairs, for the models that take them.
+            EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud || model == Shading::Normals);
         }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
+// In frames of large triangles the covered-tile shade pass takes two
+// neighbouring pixels of a row per invocation, one triangle's reads for both:
+// the same bits as the reference passes where the pair shows one triangle,
+// where a triangle's edge or the image's last column (an odd width) splits
+// it, in each model it is taken for, with the wireframe overlay and both
+// interpolations.
+TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Normals, Shading::Depth,
+                          Shading::Triangles})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
+            for (bool wireframe : {false, true}) {
+                SCOPED_TRACE(std::string(toString(model)) +
+                             (interpolation == Interpolation::Screen ? " screen" : " perspective") +
+                             (wireframe ? " wireframe" : ""));
+                Scene s = basicScene(161, 121, {0.2f, 0.4f, 2.3f});
+                s.interpolation = interpolation;
+                s.wireframe = wireframe;
+                addObject(s, model);
+                const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(24))});
+                const FrameParams frame = frameFromScene(s, g);
+                reference.upload(g);
+                fast.upload(g);
+                Image expected = reference.render(frame), image = fast.render(frame);
+                EXPECT_TRUE(fast.stats().shadePairs) << "not a valuable test: one pixel per invocation";
+                EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+                EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
+                    << "not a valuable test: the image is mostly background";
+            }
     for (Renderer* r : {&reference, &fast})
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
