@@ -6,7 +6,6 @@
 // without clipping for the items of unclipped triangles, then with it for the
 // items the clip pass made.
 #include "bindings.h"
-#define VKSHADE_RASTER_PASS
 #include "raster.h"
 
 layout(local_size_x_id = 0) in;

@@ -260,14 +260,6 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // list as the opaque pass: one invocation cannot walk a large triangle, since
 // lavapipe 22.3 stops an invocation's loops after about 65K iterations in all
 // (measured: a transparent square cut off after ~30K pixels).
-// Whether the includer is the raster pass (raster.comp), over the work items
-// of large triangles, rather than the setup pass that walks small ones.
-#ifdef VKSHADE_RASTER_PASS
-const bool kRasterPass = true;
-#else
-const bool kRasterPass = false;
-#endif
-
 void rasterizeRect(Setup s, uint tri, ivec4 rect) {
     const bool peel = kTriangles == kPeelTriangles;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
@@ -299,14 +291,14 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
                 hi = max(hi, ivec2(x, y));
                 continue;
             }
-            // The setup pass reads the depth word first: values only decrease,
-            // so a stale read can only cost an atomic, never skip a winning
-            // one. The raster pass (large triangles) goes straight to the
-            // atomic: there the read saved fewer atomics than it cost
-            // (measured, raster pass at 1920x1080: full-screen triangle
-            // 11.2 -> 9.8 ms, 1K sphere 13.6 -> 12.8; the teapot at 3840x2160
-            // 19.6 -> 17.0, the default scene 12.1 -> 11.6).
-            if (!kRasterPass && bits > visibilityWords[2u * index + 1u]) continue;
+            // Straight to the atomic: a plain read of the depth word first
+            // would save the atomic where the pixel is already nearer, but on
+            // lavapipe the read is a loop over the lanes much like the atomic,
+            // and it cost more than it saved even with overdraw (measured,
+            // 1920x1080, constant shading: setup pass 19 -> 15.3 ms at 16K
+            // triangles, 11.3 -> 10.2 for the teapot, 5.3 -> 4.7 for the
+            // default scene; raster pass 11.2 -> 9.8 for the full-screen
+            // triangle, 19.6 -> 17.0 for the teapot at 3840x2160).
             atomicMin(visibility[index], (uint64_t(bits) << 32) | uint64_t(tri));
             lo = min(lo, ivec2(x, y));
             hi = max(hi, ivec2(x, y));
