@@ -110,6 +110,12 @@ std::uint32_t lightingFeatures(const FrameParams& f);
 // pipelines then read them from the storage buffer: lights.h).
 inline bool needsStorageLights(const FrameParams& f) { return f.lights.size() > gpu::kMaxUniformLights; }
 
+// The light count the frame's passes are specialized to (lights.h's
+// kLightCount, read from the uniform array): 1 to kMaxUnrolledLights, else 0.
+inline std::uint32_t unrolledLightCount(const FrameParams& f) {
+    return f.lights.size() <= gpu::kMaxUnrolledLights ? std::uint32_t(f.lights.size()) : 0u;
+}
+
 // Fast Phong's triangle pass (fastphong.comp) and its buffer (binding
 // kBindingFastPhong: FastPhongCounts, then one bit per triangle of the
 // geometry), the same in both backends; run when a frame has phong-fast items.

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -149,12 +150,13 @@ public:
         growRangeCounts();
         setLights(f);
 
-        const ModelPasses& passes = passesFor(frameModel(f), frameLighting(f), f.wireframe, transparent);
+        const ModelPasses& passes =
+            passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent);
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         backgroundColor_ = frame.background;
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
-        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_;
+        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + uniformLightBytes_;
 
         // Each setup range must fit its (triangle, tile) items into the work
         // list: when one overflows, grow the list to its count or, at the
@@ -244,6 +246,12 @@ private:
         return split_.specializeModels ? lightingFeatures(f) : kLightingAll;
     }
 
+    // The light count the passes are specialized to (lights.h), or 0 (the
+    // reference: a loop over the storage buffer's lights).
+    std::uint32_t frameLightCount(const FrameParams& f) const {
+        return split_.specializeModels ? unrolledLightCount(f) : 0u;
+    }
+
     // The model every draw item of the frame has, or kFrameModelAny.
     std::uint32_t frameModel(const FrameParams& f) const {
         if (!split_.specializeModels || f.shading.empty()) return kFrameModelAny;
@@ -253,27 +261,38 @@ private:
     }
 
     // Created on first use (each specialization is a pipeline compile), kept.
-    // The lights come from the storage buffer (constant 4): on lavapipe 22.3
-    // the uniform array measured no faster here (a loop index is not a
-    // uniform offset to it, so each lane loads on its own either way).
+    // The lights come from the storage buffer (constant 4) in a loop of the
+    // frame's count: on lavapipe 22.3 the uniform array read with a loop
+    // index measured slower (each lane gathers). With 1 to kMaxUnrolledLights
+    // lights (lightCount, constant 10) they come from the uniform array at
+    // constant offsets instead, one scalar load each.
     // With transparency the setup and clip passes leave the transparent
     // triangles to the peel passes (constant 8 of bindings.h).
-    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, bool wireframe, bool transparency) {
-        ModelPasses& p = passes_[transparency][model][lighting];
+    const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, std::uint32_t lightCount, bool wireframe,
+                                 bool transparency) {
+        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
-        // Constants 2-8 of bindings.h (6 and 7 are shade.comp's, unused here).
-        const std::uint32_t spec[] = {model, 1, 1, lighting, 0, 0, which};
-        const std::uint32_t noClipping[] = {model, 0, 1, lighting, 0, 0, which}; // the setup pass proper
-        const std::uint32_t peelSpec[] = {model, 1, 1, lighting, 0, 0, kPeelTriangles};
-        const std::uint32_t peelNoClipping[] = {model, 0, 1, lighting, 0, 0, kPeelTriangles};
+        const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
+        // Constants 2-10 of bindings.h (6 and 7 are shade.comp's, unused here; there is no 9).
+        const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n};
+        const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n}; // the setup pass proper
+        const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n};
+        const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n};
         if (transparency && !p.peelSetup.pipeline)
             vk::createComputeProgram(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
         if (transparency && !p.peelClip.pipeline)
             vk::createComputeProgram(p.peelClip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelSpec);
         // Constant 6 of shade.comp: the covered tiles only (the background has
         // its own pass), or every pixel for the reference passes.
-        const std::uint32_t shadeSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel,
-                                           wireframe ? 1u : 0u};
+        const std::uint32_t shadeSpec[] = {model,
+                                           1,
+                                           storage,
+                                           lighting,
+                                           shadeByTiles() ? kShadeCoveredTiles : kShadeEveryPixel,
+                                           wireframe ? 1u : 0u,
+                                           kEveryTriangle,
+                                           0,
+                                           n};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -281,19 +300,21 @@ private:
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
-        const std::uint32_t pairsSpec[] = {model, 1, 1, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u};
+        const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
+                                           kEveryTriangle, 0, n};
         if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
         // Only models that interpolate can leave pixels to the homogeneous pass.
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
-        const std::uint32_t homogeneousSpec[] = {model, 1, 1, lighting, kShadeHomogeneous, wireframe ? 1u : 0u};
+        const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
+                                                 kEveryTriangle, 0, n};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
-        const std::uint32_t layerSpec[] = {model, 1, 1, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
-                                           wireframe ? 1u : 0u};
+        const std::uint32_t layerSpec[] = {model,      1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
+                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n};
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
@@ -798,6 +819,7 @@ private:
 
     void setLights(const FrameParams& f) {
         if (uploadLights(ctx_, pool_, lights_, f, lightBytes_)) descriptorsDirty_ = true;
+        uniformLightBytes_ = frameLightCount(f) > 0 ? uploadUniformLights(ctx_, pool_, uniformLights_, f) : 0;
     }
 
     void writeDescriptors() {
@@ -836,14 +858,12 @@ private:
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
-        for (auto& byModel : passes_)
-            for (auto& byLighting : byModel)
-                for (ModelPasses& m : byLighting)
-                    for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
-                                           &m.shadePairs[1], &m.layer[0],
-                                           &m.layer[1], &m.homogeneous[0], &m.homogeneous[1], &m.peelSetup,
-                                           &m.peelClip})
-                        vk::destroyProgram(*p, ctx_);
+        for (auto& [key, m] : passes_)
+            for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+                                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
+                                   &m.peelSetup, &m.peelClip})
+                vk::destroyProgram(*p, ctx_);
+        passes_.clear();
         for (vk::Program* p :
              {&args_, &raster_, &rasterClipped_, &tiles_, &rasterPeel_, &rasterPeelClipped_, &composite_,
               &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
@@ -862,7 +882,8 @@ private:
     vk::Program args_, raster_, rasterClipped_, tiles_, rasterPeel_, rasterPeelClipped_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
-    ModelPasses passes_[2][kFrameModelAny + 1][kLightingAll + 1]; // by transparency, frame model, lighting features
+    // By transparency, frame model, lighting features and light count (passesFor).
+    std::map<std::array<std::uint32_t, 4>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
@@ -874,12 +895,12 @@ private:
     // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
     vk::Buffer transparentList_, peelState_, peelArgs_;
     vk::Buffer homogeneousList_; // uint per pixel of a band (kBindingHomogeneous)
-    vk::Buffer uniformLights_; // lights.h's uniform array: bound, never read (passesFor)
+    vk::Buffer uniformLights_; // lights.h's uniform array: read by passes specialized to the light count
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;
-    std::size_t lightBytes_ = 0;
+    std::size_t lightBytes_ = 0, uniformLightBytes_ = 0;
     bool descriptorsDirty_ = true;
 };
 

@@ -237,15 +237,18 @@ struct DrawKey {
     VkBool32 wireframe = VK_FALSE;
     std::uint32_t layerPass = 0; // draw.h's kOpaqueDraw, kPeelDraw, kLayerDraw
     Cull cull = Cull::None;
+    std::uint32_t lightCount = 0; // lights.h's kLightCount: 0, or 1 to kMaxUnrolledLights
     std::size_t index() const {
-        return (((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
-                    3 +
-                layerPass) *
-                   2 +
-               (cull == Cull::Back);
+        return ((((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
+                     3 +
+                 layerPass) *
+                    2 +
+                (cull == Cull::Back)) *
+                   (kMaxUnrolledLights + 1) +
+               lightCount;
     }
 };
-constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 3 * 2;
+constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 3 * 2 * (kMaxUnrolledLights + 1);
 constexpr std::uint32_t kOpaqueDraw = 0, kPeelDraw = 1, kLayerDraw = 2;
 
 // draw.h's kPulled: the draw is not indexed and pull.vert fetches its corners.
@@ -267,10 +270,11 @@ bool pulledDraw(const DrawKey& key) {
 // (1 - a) src.a). Viewport and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
-    const std::uint32_t constants[6] = {key.model,     key.interpolation, key.storageLights,
-                                        key.lighting,  key.wireframe,     key.layerPass};
-    const VkSpecializationMapEntry entries[6] = {{0, 0, 4}, {1, 4, 4}, {4, 8, 4}, {5, 12, 4}, {6, 16, 4}, {7, 20, 4}};
-    VkSpecializationInfo spec = {6, entries, sizeof constants, constants};
+    const std::uint32_t constants[7] = {key.model,    key.interpolation, key.storageLights, key.lighting,
+                                        key.wireframe, key.layerPass,     key.lightCount};
+    const VkSpecializationMapEntry entries[7] = {{0, 0, 4},  {1, 4, 4},  {4, 8, 4}, {5, 12, 4},
+                                                 {6, 16, 4}, {7, 20, 4}, {10, 24, 4}};
+    VkSpecializationInfo spec = {7, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -519,6 +523,7 @@ class RasterBackend final : public BackendImpl {
         k.interpolation = f.interpolation == Interpolation::Perspective ? kInterpolationPerspective
                                                                          : kInterpolationScreen;
         k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
+        k.lightCount = unrolledLightCount(f);
         k.lighting = lightingFeatures(f);
         k.wireframe = f.wireframe ? VK_TRUE : VK_FALSE;
         return k;

@@ -112,6 +112,9 @@ VKSHADE_CONST(uint, kBindingClipList, 12u);  // uint per triangle of a setup ran
 // uses pipelines that read binding 5 instead.
 VKSHADE_CONST(uint, kBindingUniformLights, 13u);
 VKSHADE_CONST(uint, kMaxUniformLights, 256u);
+// Frames with 1 to kMaxUnrolledLights lights get passes specialized to their
+// count (lights.h's kLightCount).
+VKSHADE_CONST(uint, kMaxUnrolledLights, 4u);
 VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: some triangle covers a pixel
 VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices
 // Fast Phong (fastphong.comp): phong-fast triangles and fallbacks counted,

@@ -47,7 +47,7 @@ bool fastPhongFallback(vec3 P0, vec3 P1, vec3 P2, vec3 N0, vec3 N1, vec3 N2) {
     if (!(smallestCosine(N0, N1, N2) >= kFastPhongMinCos)) return true;
     vec3 E = frame.eye.xyz;
     if (!(smallestCosine(E - P0, E - P1, E - P2) >= kFastPhongMinCos)) return true;
-    for (uint i = 0; i < frame.counts.z; ++i) {
+    for (uint i = 0; i < VKSHADE_LIGHT_COUNT; ++i) {
         LightGpu light = VKSHADE_LIGHT(i);
         if (light.position.w == 0.0) continue; // a directional light: one direction everywhere
         vec3 X = light.position.xyz;

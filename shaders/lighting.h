@@ -1,7 +1,8 @@
 // The Phong lighting model of the spec, written once for every evaluation:
 // per vertex (Gouraud), per facet (flat) and per pixel (Phong), in both
 // backends. The includer declares `frame` (FrameGpu) and `lights[]` (LightGpu),
-// or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere (lights.h).
+// or defines VKSHADE_LIGHT(i) to fetch light i from elsewhere and
+// VKSHADE_LIGHT_COUNT for their count (lights.h).
 //
 //   I = ka*Ia + sum_i f_i * I_i * (kd * max(N.L_i, 0) + ks * S_i^n * [N.L_i > 0])
 //
@@ -18,6 +19,9 @@
 
 #ifndef VKSHADE_LIGHT
 #define VKSHADE_LIGHT(i) lights[i]
+#endif
+#ifndef VKSHADE_LIGHT_COUNT
+#define VKSHADE_LIGHT_COUNT frame.counts.z
 #endif
 
 // The direction of a vector with infinite components: the infinite ones.
@@ -52,7 +56,7 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
     if ((kLightingFeatures & kLightingTwoSided) != 0u && frame.options.w != 0u && dot(N, V) < 0.0) N = -N;
     float n = m.ks.w;
     bool blinn = (kLightingFeatures & kLightingBlinn) != 0u && m.info.y == kSpecularBlinn;
-    for (uint i = 0; i < frame.counts.z; ++i) {
+    for (uint i = 0; i < VKSHADE_LIGHT_COUNT; ++i) {
         LightGpu light = VKSHADE_LIGHT(i);
         vec3 L = light.position.xyz;
         float f = 1.0;

@@ -37,4 +37,13 @@ LightGpu lightAt(uint i) {
 }
 #define VKSHADE_LIGHT(i) lightAt(i)
 
+// Specialization constant 10: 0, or the frame's light count (1 to
+// kMaxUnrolledLights, with the uniform array). A loop of constant count is
+// unrolled, and each light is read at constant offsets, which lavapipe 22.3
+// does with one scalar load where a loop index makes every lane load on its
+// own (measured, 1M triangles at 1920x1080, two lights: Gouraud's vertex
+// pass 21 -> 16 ms, flat's setup pass 90 -> 81, Phong's shade pass 42 -> 40).
+layout(constant_id = 10) const uint kLightCount = 0u;
+#define VKSHADE_LIGHT_COUNT (kLightCount != 0u ? kLightCount : frame.counts.z)
+
 #endif
