@@ -273,7 +273,8 @@ private:
         ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
-        // Constants 2-10 of bindings.h (6 and 7 are shade.comp's, unused here; there is no 9).
+        // Constants 2-10 of bindings.h and lights.h (6 and 7 are shade.comp's,
+        // unused here; there is no 9).
         const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n};
         const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n}; // the setup pass proper
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n};
@@ -282,8 +283,8 @@ private:
             vk::createComputeProgram(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
         if (transparency && !p.peelClip.pipeline)
             vk::createComputeProgram(p.peelClip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelSpec);
-        // Constant 6 of shade.comp: the covered tiles only (the background has
-        // its own pass), or every pixel for the reference passes.
+        // Constant 6 of shade.comp: the covered tiles only (the background is
+        // copied in before), or every pixel for the reference passes.
         const std::uint32_t shadeSpec[] = {model,
                                            1,
                                            storage,
@@ -313,7 +314,7 @@ private:
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
-        const std::uint32_t layerSpec[] = {model,      1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
+        const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u, kEveryTriangle, 0, n};
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "config.h"
 #include "gpu.h"
 
 namespace vkshade::test {
@@ -163,6 +164,38 @@ TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
             fast.upload(w.geometry);
             Image expected = reference.render(frame), image = fast.render(frame);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
+// Frames of 1 to kMaxUnrolledLights lights run passes specialized to their
+// count (the light loop unrolled, the lights read from the uniform array):
+// the reference passes' bits at every count from none to one past the
+// limit, in the models that light per vertex, per facet and per pixel.
+TEST(FastPaths, LightCountSpecializationsGiveTheReferenceBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Flat, Shading::Gouraud, Shading::Phong})
+        for (std::size_t count = 0; count <= gpu::kMaxUnrolledLights + 1; ++count) {
+            SCOPED_TRACE(std::string(toString(model)) + " " + std::to_string(count) + " lights");
+            World w = world(model, false);
+            std::vector<Light> lights;
+            for (std::size_t i = 0; i < count; ++i) {
+                Light l = w.scene.lights[i % w.scene.lights.size()];
+                if (l.type != Light::Type::Directional) l.position += glm::vec3(0.3f * float(i), 0.0f, 0.0f);
+                l.intensity *= 1.0f / float(count);
+                lights.push_back(l);
+            }
+            w.scene.lights = lights;
+            const FrameParams frame = frameFromScene(w.scene, w.geometry);
+            reference.upload(w.geometry);
+            fast.upload(w.geometry);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
+                << "not a valuable test: the image is mostly background";
         }
     for (Renderer* r : {&reference, &fast})
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
