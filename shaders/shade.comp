@@ -110,11 +110,15 @@ struct TriangleData {
 
 TriangleData loadTriangle(uint t) {
     TriangleData d;
-    d.tri = triangles[t];
-    d.m = items[d.tri.w];
-    d.shading = itemModel(d.m);
     const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
                                 frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
+    // Without corners only the draw item is read (one component, not four).
+    if (mayInterpolate || kWireframe)
+        d.tri = triangles[t];
+    else
+        d.tri = uvec4(0u, 0u, 0u, triangles[t].w);
+    d.m = items[d.tri.w];
+    d.shading = itemModel(d.m);
     if (mayInterpolate || kWireframe) {
         d.c0 = vertexOut[d.tri.x].clip;
         d.c1 = vertexOut[d.tri.y].clip;
