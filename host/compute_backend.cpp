@@ -181,7 +181,8 @@ public:
                     vk::timerMark(timer_, cmd, "fastphong");
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
-                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent, shadesPairs(frameModel(f)));
+                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent, shadesPairs(frameModel(f)),
+                           rowSpans());
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t passes = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -202,6 +203,7 @@ public:
         stats.setupRanges = ranges_.size();
         stats.bands = bandCount();
         stats.shadePairs = shadesPairs(frameModel(f));
+        stats.rowSpans = rowSpans();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
@@ -217,6 +219,7 @@ private:
     // The passes that carry the shading models' code, for one frame model (bindings.h).
     struct ModelPasses {
         vk::Program vertex, setup, clip;
+        vk::Program setupSpans; // the setup pass cutting rows to spans (kRowSpans, rowSpans)
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
         vk::Program shadePairs[2]; // the same, two pixels per invocation (kShadeCoveredPairs)
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
@@ -239,6 +242,18 @@ private:
     bool shadesPairs(std::uint32_t model) const {
         return shadeByTiles() && model != kFrameModelAny && model != kShadingPhong && model != kShadingPhongFast &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kPairMinPixelsPerTriangle) * geometry_.triangleCount;
+    }
+
+    // Whether the setup pass cuts each row of a triangle's bounds to the span
+    // its edges allow (kRowSpans): for triangles of tens to hundreds of
+    // pixels, whose bounds are about half outside them. Measured on lavapipe
+    // (setup pass, constant shading): 16K triangles at 1920x1080 (128 pixels
+    // each) 13.7 -> 11.1 ms, at 3840x2160 33 -> 27; 256K at 3840x2160 (32
+    // each) 95.5 -> 93; but 256K at 1920x1080 (8 each) 28 -> 30.5 and 1M
+    // 52 -> 61: a span costs more than it saves in a row of a pixel or two.
+    bool rowSpans() const {
+        return shadeByTiles() &&
+               std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
     // The lighting features the frame uses, or all of them (the reference).
@@ -274,9 +289,10 @@ private:
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-10 of bindings.h and lights.h (6 and 7 are shade.comp's,
-        // unused here; there is no 9).
+        // unused here).
         const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n};
         const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n}; // the setup pass proper
+        const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n};
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n};
         const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n};
         if (transparency && !p.peelSetup.pipeline)
@@ -298,6 +314,8 @@ private:
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
+        if (rowSpans() && !p.setupSpans.pipeline)
+            vk::createComputeProgram(p.setupSpans, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spans);
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
@@ -472,9 +490,10 @@ private:
     // every pass over the band's rows, into the band's visibility and colour
     // buffers; with several bands, the colour is then copied into the image.
     // startTimer: band 0 begins the timer (false when a pass before it has).
-    // pairs: the shade pass is passes.shadePairs (shadesPairs).
+    // pairs: the shade pass is passes.shadePairs (shadesPairs); spans: the
+    // setup pass is passes.setupSpans (rowSpans).
     void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer,
-                bool transparency, bool pairs) {
+                bool transparency, bool pairs, bool spans) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -514,7 +533,7 @@ private:
             }
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
-                rasterizeRange(cmd, {&passes.setup, &passes.clip, &raster_, &rasterClipped_}, r,
+                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster_, &rasterClipped_}, r,
                                band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -860,7 +879,7 @@ private:
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
         for (auto& [key, m] : passes_)
-            for (vk::Program* p : {&m.vertex, &m.setup, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+            for (vk::Program* p : {&m.vertex, &m.setup, &m.setupSpans, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                                    &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
                                    &m.peelSetup, &m.peelClip})
                 vk::destroyProgram(*p, ctx_);

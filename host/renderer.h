@@ -121,6 +121,7 @@ struct FrameStats {
     std::size_t setupRanges = 1;       // compute: setup -> raster ranges over the batches
     std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
+    bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)
     // and how many of those fell back to exact Phong (docs/scene-format.md).

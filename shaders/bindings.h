@@ -77,6 +77,11 @@ layout(constant_id = 3) const bool kClipping = true;
 // (raster.h's rasterizeRect).
 layout(constant_id = 8) const uint kTriangles = kEveryTriangle;
 
+// Specialization constant 9, in the setup pass proper of frames of
+// medium-sized triangles: each row of a triangle's bounds is cut to the span
+// its edges allow before the walk (raster.h's rasterizeRect).
+layout(constant_id = 9) const bool kRowSpans = false;
+
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {
     return kFrameModel == kFrameModelAny ? m.info.x : kFrameModel;

@@ -38,6 +38,10 @@ VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 // the same at 256K and 1M. An invocation's 16 triangles then walk at most
 // 16K pixels, well inside lavapipe's ~65K loop iterations an invocation.
 VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
+// The setup pass cuts each row to the triangle's span (kRowSpans) in frames
+// with at least this many pixels per triangle (the compute backend's
+// rowSpans).
+VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 64u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's
 // shadesPairs).

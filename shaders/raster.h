@@ -269,8 +269,26 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
     ivec2 lo = ivec2(0x7fffffff), hi = ivec2(-1);
     for (int y = rect.y; y <= rect.w; ++y) {
         EdgeRow r = edgeRow(s, y, rect.x);
+        int x0 = rect.x, x1 = rect.z;
+        if (kRowSpans) {
+            // The row's span: where each edge function changes sign, found in
+            // float and widened by a pixel each way (its error is under half a
+            // pixel within the guard band); the exact tests below decide.
+            // lavapipe runs the pixel loop as long as its busiest lane, so it
+            // pays for the widest span of the SIMD group, not of the bounds.
+            float a = float(rect.x), b = float(rect.z);
+            for (int k = 0; k < (kClipping ? s.n : 3); ++k) {
+                float e = float(r.e[k]), st = float(r.step[k]);
+                if (st > 0.0) a = max(a, float(rect.x) + floor(-e / st) - 1.0);
+                else if (st < 0.0) b = min(b, float(rect.x) + ceil(e / -st) + 1.0);
+                else if (e < 0.0) b = a - 1.0;
+            }
+            x0 = int(clamp(a, float(rect.x), float(rect.z + 1)));
+            x1 = int(clamp(b, float(rect.x - 1), float(rect.z)));
+            r = edgeRow(s, y, x0);
+        }
         float dy = float(y) + 0.5 - s.depthOrigin.y;
-        for (int x = rect.x; x <= rect.z; ++x) {
+        for (int x = x0; x <= x1; ++x) {
             bool inside = true;
             for (int k = 0; k < (kClipping ? s.n : 3); ++k) {
                 inside = inside && r.e[k] >= 0;

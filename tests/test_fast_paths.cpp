@@ -135,6 +135,34 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// In frames of triangles of tens to hundreds of pixels the setup pass cuts
+// each row of a triangle's bounds to the span its edges allow (found in
+// float, widened): the reference passes' bits, which walk the whole bounds.
+TEST(FastPaths, RowSpansGiveTheReferenceBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Constant, Shading::Gouraud, Shading::Phong})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+            SCOPED_TRACE(std::string(toString(model)) +
+                         (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+            Scene s = basicScene(241, 181, {0.2f, 0.4f, 2.3f});
+            s.interpolation = interpolation;
+            addObject(s, model);
+            const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(600))});
+            const FrameParams frame = frameFromScene(s, g);
+            reference.upload(g);
+            fast.upload(g);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_TRUE(fast.stats().rowSpans) << "not a valuable test: the setup pass walks whole rows";
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
+                << "not a valuable test: the image is mostly background";
+        }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // The lighting features a frame uses (a spot light, a Blinn material,
 // two-sided lighting) specialize the passes too: the same bits as the passes
 // that carry every feature, in each model, each feature alone and all three.
