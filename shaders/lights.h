@@ -42,7 +42,7 @@ LightGpu lightAt(uint i) {
 // unrolled, and each light is read at constant offsets, which lavapipe 22.3
 // does with one scalar load where a loop index makes every lane load on its
 // own (measured, 1M triangles at 1920x1080, two lights: Gouraud's vertex
-// pass 21 -> 16 ms, flat's setup pass 90 -> 81, Phong's shade pass 42 -> 40).
+// pass 20 -> 15 ms, flat's setup pass 88 -> 74, Phong's shade pass 40 -> 39).
 layout(constant_id = 10) const uint kLightCount = 0u;
 #define VKSHADE_LIGHT_COUNT (kLightCount != 0u ? kLightCount : frame.counts.z)
 
