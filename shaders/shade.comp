@@ -97,6 +97,13 @@ Varying homogeneousInterpolate(vec4 c0, vec4 c1, vec4 c2, Varying A0, Varying A1
     return r;
 }
 
+// Whether this pipeline's items may have a model that interpolates (a
+// constant once the pipeline is specialized).
+bool frameMayInterpolate() {
+    return frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) || frameMayUse(kShadingNormals) ||
+           frameMayUse(kShadingPhongFast);
+}
+
 // What shading a triangle's pixels reads from memory, read once for all the
 // pixels of that triangle an invocation shades: its corners (clip position and
 // the value each carries) when the model interpolates or the wireframe is on.
@@ -110,8 +117,7 @@ struct TriangleData {
 
 TriangleData loadTriangle(uint t) {
     TriangleData d;
-    const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
-                                frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
+    const bool mayInterpolate = frameMayInterpolate();
     // Without corners only the draw item is read (one component, not four).
     if (mayInterpolate || kWireframe)
         d.tri = triangles[t];
@@ -213,8 +219,7 @@ void shadeTriangle(TriangleData d, uint64_t key0, uint64_t key1, ivec2 p0, ivec2
             color1 = color0;
         }
     // Interpolation, then the per-pixel lighting.
-    const bool mayInterpolate = frameMayUse(kShadingGouraud) || frameMayUse(kShadingPhong) ||
-                                frameMayUse(kShadingNormals) || frameMayUse(kShadingPhongFast);
+    const bool mayInterpolate = frameMayInterpolate();
     uint interpolated = shading == kShadingGouraud || shading == kShadingPhong || shading == kShadingNormals ||
                                 shading == kShadingPhongFast
                             ? 1u
