@@ -100,6 +100,15 @@ TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// One sphere close to the eye, the image's size and the frame's model and
+// interpolation given (the mesh decides the triangles' sizes).
+Scene sphereScene(int width, int height, Shading model, Interpolation interpolation) {
+    Scene s = basicScene(width, height, {0.2f, 0.4f, 2.3f});
+    s.interpolation = interpolation;
+    addObject(s, model);
+    return s;
+}
+
 // In frames of large triangles the covered-tile shade pass takes two
 // neighbouring pixels of a row per invocation, one triangle's reads for both:
 // the same bits as the reference passes where the pair shows one triangle,
@@ -117,10 +126,8 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
                 SCOPED_TRACE(std::string(toString(model)) +
                              (interpolation == Interpolation::Screen ? " screen" : " perspective") +
                              (wireframe ? " wireframe" : ""));
-                Scene s = basicScene(161, 121, {0.2f, 0.4f, 2.3f});
-                s.interpolation = interpolation;
+                Scene s = sphereScene(161, 121, model, interpolation);
                 s.wireframe = wireframe;
-                addObject(s, model);
                 const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(24))});
                 const FrameParams frame = frameFromScene(s, g);
                 reference.upload(g);
@@ -146,9 +153,7 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
             SCOPED_TRACE(std::string(toString(model)) +
                          (interpolation == Interpolation::Screen ? " screen" : " perspective"));
-            Scene s = basicScene(241, 181, {0.2f, 0.4f, 2.3f});
-            s.interpolation = interpolation;
-            addObject(s, model);
+            const Scene s = sphereScene(241, 181, model, interpolation);
             const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(600))});
             const FrameParams frame = frameFromScene(s, g);
             reference.upload(g);
