@@ -31,8 +31,10 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
     const std::uint32_t triangleBytes = compute ? sizeof(glm::uvec4) : kRasterFlatBytes;
     const BatchLimits limits =
         batchLimits(maxStorageBufferBytes(ctx), vertexBytes, triangleBytes, maxBatchTriangles);
-    const VkBufferUsageFlags vertexUsage =
-        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | (compute ? 0 : VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    // The compute pipeline's passes may read its buffers through texel views too (config.h).
+    const VkBufferUsageFlags readUsage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | (compute ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0);
+    const VkBufferUsageFlags vertexUsage = readUsage | (compute ? 0 : VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     const std::vector<BatchPlan> plans = planBatches(geometry, limits);
     std::vector<std::uint32_t> scratch;
     try {
@@ -58,13 +60,12 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
             };
             make(b.positions, data.positions.data(), data.positions.size() * sizeof(glm::vec4), vertexUsage);
             make(b.normals, data.normals.data(), data.normals.size() * sizeof(glm::vec4), vertexUsage);
-            make(b.triangles, data.triangles.data(), data.triangles.size() * sizeof(glm::uvec4),
-                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+            make(b.triangles, data.triangles.data(), data.triangles.size() * sizeof(glm::uvec4), readUsage);
             if (compute) {
-                vk::createBuffer(b.vertexOut, ctx, data.positions.size() * sizeof(gpu::VertexOut),
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-                vk::createBuffer(b.faceColor, ctx, data.triangles.size() * sizeof(glm::vec4),
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+                vk::createBuffer(b.vertexOut, ctx, data.positions.size() * sizeof(gpu::VertexOut), readUsage,
+                                 vk::MemoryUse::Device);
+                vk::createBuffer(b.faceColor, ctx, data.triangles.size() * sizeof(glm::vec4), readUsage,
+                                 vk::MemoryUse::Device);
                 g.intermediateBytes += b.vertexOut.size + b.faceColor.size;
             } else {
                 std::vector<std::uint32_t> indices(3 * data.triangles.size());
@@ -74,8 +75,8 @@ void uploadGeometry(GpuGeometry& g, const vk::Context& ctx, VkCommandPool pool, 
                      VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
             }
         }
-        vk::createBuffer(g.items, ctx, std::max<std::size_t>(g.itemCount, 1) * sizeof(gpu::ItemGpu),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(g.items, ctx, std::max<std::size_t>(g.itemCount, 1) * sizeof(gpu::ItemGpu), readUsage,
+                         vk::MemoryUse::Device);
         g.intermediateBytes += g.items.size;
     } catch (...) {
         destroyGeometry(g, ctx);

@@ -158,6 +158,7 @@ struct SplitOptions {
     std::uint64_t maxBatchTriangles = 0;
     std::uint64_t maxWorkItems = 0;
     bool specializeModels = true; // RendererOptions::specializeModels
+    bool texelLoads = true;       // RendererOptions::texelLoads
     std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 

@@ -16,6 +16,7 @@
 #include "timer.h"
 
 #include "args.comp.h"
+#include "composite.comp.h"
 #include "raster.comp.h"
 #include "setup.comp.h"
 #include "shade.comp.h"
@@ -28,13 +29,22 @@ namespace {
 
 using namespace gpu;
 
-constexpr std::array<VkDescriptorType, kBindingCount> kBindingTypes = [] {
-    std::array<VkDescriptorType, kBindingCount> t{};
-    t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    t[kBindingFrame] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    t[kBindingUniformLights] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
+    std::array<vk::BindingType, kBindingCount> t{};
+    t[kBindingFrame].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    t[kBindingUniformLights].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    const VkFormat two = VK_FORMAT_R32G32_UINT, four = VK_FORMAT_R32G32B32A32_UINT;
+    for (auto [binding, format] : {std::pair{kBindingVisibilityTexels, two}, {kBindingTrianglesTexels, four},
+                                   {kBindingItemsTexels, four}, {kBindingVertexOutTexels, four},
+                                   {kBindingNormalsTexels, four}, {kBindingPositionsTexels, four},
+                                   {kBindingFaceColorTexels, four}, {kBindingWorkTexels, two}})
+        t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
     return t;
 }();
+
+// The buffers the passes may read through texel views as well (config.h).
+constexpr VkBufferUsageFlags kTexelReadUsage =
+    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
 
 // Bytes of per-pixel intermediates: visibility (8), linear colour (16) and
 // the list of pixels left to the homogeneous shade pass (4).
@@ -91,27 +101,28 @@ public:
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
             createFastPhong(fastPhong_, ctx, layout_);
-            // Constants 2-5 of bindings.h: any model (unused), clipping, storage lights and lighting (unused).
-            const std::uint32_t noClipping[] = {kFrameModelAny, 0, 1, kLightingAll},
-                                clipping[] = {kFrameModelAny, 1, 1, kLightingAll};
-            vk::createComputeProgram(raster_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, noClipping);
-            vk::createComputeProgram(rasterClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, clipping);
+            // The raster passes, reading storage buffers or texel views
+            // (constant 11, texels.h). Constants 2-11 of bindings.h: any model
+            // (unused), clipping, storage lights and lighting (unused); with
+            // transparency, the peel passes' (constant 8), without and with clipping.
+            for (std::uint32_t t : {0u, 1u}) {
+                auto make = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which) {
+                    const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, t};
+                    vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
+                };
+                make(raster_[t].raster, 0, kEveryTriangle);
+                make(raster_[t].clipped, 1, kEveryTriangle);
+                make(raster_[t].peel, 0, kPeelTriangles);
+                make(raster_[t].peelClipped, 1, kPeelTriangles);
+            }
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
-            // Transparency: the raster pass of the peel passes (constant 8,
-            // bindings.h), without and with clipping, and the composite.
-            const std::uint32_t peel[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kPeelTriangles},
-                                peelClipping[] = {kFrameModelAny, 1, 1, kLightingAll, 0, 0, kPeelTriangles};
-            vk::createComputeProgram(rasterPeel_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peel);
-            vk::createComputeProgram(rasterPeelClipped_, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, peelClipping);
             vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
                                 moveTiles[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeysTiles};
             vk::createComputeProgram(moveKeys_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, move);
             vk::createComputeProgram(moveKeysTiles_, ctx, layout_, kSpv_shade_comp, kTileSize, kTileSize,
                                      moveTiles);
-            const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
-            vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D,
-                                     composite);
+            vk::createComputeProgram(composite_, ctx, layout_, kSpv_composite_comp, kGroupSize2D, kGroupSize2D);
             vk::createTimer(timer_, ctx, 16);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -150,8 +161,6 @@ public:
         growRangeCounts();
         setLights(f);
 
-        const ModelPasses& passes =
-            passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent);
         FrameGpu frame = makeFrameGpu(f, vertexCount(), geometry_.triangleCount);
         backgroundColor_ = frame.background;
         std::vector<ItemGpu> items = makeItemsGpu(f, geometry_.itemCount);
@@ -168,6 +177,9 @@ public:
             stats.uploadedBytes += sizeof frame;
             if (transparent) ensurePeelLists(); // the ranges may have changed
             if (descriptorsDirty_) writeDescriptors();
+            // After the descriptors: whether the passes may read texel views depends on them.
+            const ModelPasses& passes =
+                passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent);
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
                              std::uint32_t(1 + bands * (4 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
@@ -185,8 +197,8 @@ public:
                            rowSpans());
             });
             // Per range, the most items any band or peel pass needed.
-            const std::size_t passes = transparent ? 1 + kMaxTransparentLayers : 1;
-            std::vector<std::uint32_t> all(passes * bands * ranges_.size()), counts(ranges_.size(), 0);
+            const std::size_t peels = transparent ? 1 + kMaxTransparentLayers : 1;
+            std::vector<std::uint32_t> all(peels * bands * ranges_.size()), counts(ranges_.size(), 0);
             vk::readBuffer(ctx_, pool_, rangeCounts_, all.data(), all.size() * sizeof(std::uint32_t));
             stats.workItems = 0;
             for (std::size_t i = 0; i < all.size(); ++i) {
@@ -204,6 +216,7 @@ public:
         stats.bands = bandCount();
         stats.shadePairs = shadesPairs(frameModel(f));
         stats.rowSpans = rowSpans();
+        stats.texelLoads = texelLoads();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
@@ -256,6 +269,11 @@ private:
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
+    // Whether the passes read their hot inputs through the texel views
+    // (texels.h): in the fast path, where every view covers its buffer
+    // (maxTexelBufferElements); the reference passes read the storage buffers.
+    bool texelLoads() const { return split_.specializeModels && split_.texelLoads && texelViewsWhole_; }
+
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
         return split_.specializeModels ? lightingFeatures(f) : kLightingAll;
@@ -285,16 +303,17 @@ private:
     // triangles to the peel passes (constant 8 of bindings.h).
     const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, std::uint32_t lightCount, bool wireframe,
                                  bool transparency) {
-        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount}];
+        const std::uint32_t t = texelLoads() ? 1u : 0u;
+        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
-        // Constants 2-10 of bindings.h and lights.h (6 and 7 are shade.comp's,
-        // unused here).
-        const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n};
-        const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n}; // the setup pass proper
-        const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n};
-        const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n};
-        const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n};
+        // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
+        // shade.comp's, unused here).
+        const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n, t};
+        const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t}; // the setup pass proper
+        const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n, t};
+        const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
+        const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         if (transparency && !p.peelSetup.pipeline)
             vk::createComputeProgram(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
         if (transparency && !p.peelClip.pipeline)
@@ -309,7 +328,8 @@ private:
                                            wireframe ? 1u : 0u,
                                            kEveryTriangle,
                                            0,
-                                           n};
+                                           n,
+                                           t};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -320,7 +340,7 @@ private:
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
-                                           kEveryTriangle, 0, n};
+                                           kEveryTriangle, 0, n, t};
         if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
@@ -328,12 +348,12 @@ private:
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
         const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
-                                                 kEveryTriangle, 0, n};
+                                                 kEveryTriangle, 0, n, t};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
-                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n};
+                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n, t};
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
@@ -521,6 +541,7 @@ private:
                                     nullptr);
         };
 
+        const RasterPrograms& raster = rasterPrograms();
         std::size_t r = 0;
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
@@ -533,8 +554,9 @@ private:
             }
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
-                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster_, &rasterClipped_}, r,
-                               band * ranges_.size() + r, 0, bandFirst, bandRows);
+                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster.raster,
+                                     &raster.clipped},
+                               r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
         // The fast path shades the covered tiles only: the tiles the setup and
@@ -660,7 +682,7 @@ private:
         width_ = height_ = bandRows_ = 0; // until every buffer exists
         descriptorsDirty_ = true;
         const std::size_t pixels = std::size_t(width) * rows;
-        vk::createBuffer(visibility_, ctx_, pixels * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(visibility_, ctx_, pixels * 8, kTexelReadUsage, vk::MemoryUse::Device);
         vk::createBuffer(color_, ctx_, pixels * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(homogeneousList_, ctx_, pixels * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         if (banded) vk::createBuffer(image_, ctx_, row * height, 0, vk::MemoryUse::Device);
@@ -746,7 +768,8 @@ private:
             transferToShader();
             // The transparent triangles through setup, clip and raster in peel mode; their item
             // counts go to the layer's own slots of rangeCounts_.
-            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &rasterPeel_, &rasterPeelClipped_, true};
+            const RasterPrograms& raster = rasterPrograms();
+            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &raster.peel, &raster.peelClipped, true};
             const std::size_t slots = std::size_t(bandCount()) * ranges_.size();
             for (std::size_t r = 0; r < ranges_.size(); ++r) {
                 if (r == 0 || ranges_[r].batch != ranges_[r - 1].batch)
@@ -810,7 +833,7 @@ private:
         workCapacity_ = 0;
         descriptorsDirty_ = true;
         std::size_t capacity = std::min(maxWorkCapacity(), items + items / 4);
-        vk::createBuffer(work_, ctx_, capacity * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(work_, ctx_, capacity * 8, kTexelReadUsage, vk::MemoryUse::Device);
         workCapacity_ = capacity;
     }
 
@@ -843,6 +866,7 @@ private:
     }
 
     void writeDescriptors() {
+        bool whole = true;
         for (std::uint32_t s = 0; s < geometry_.batches.size(); ++s) {
             const GpuBatch& batch = geometry_.batches[s];
             std::array<const vk::Buffer*, kBindingCount> b{};
@@ -864,8 +888,17 @@ private:
             b[kBindingTransparentList] = transparentList_.buffer ? &transparentList_ : &visibility_;
             b[kBindingPeel] = peelState_.buffer ? &peelState_ : &visibility_;
             b[kBindingPeelArgs] = peelArgs_.buffer ? &peelArgs_ : &visibility_;
-            vk::writeDescriptors(ctx_, layout_, s, b);
+            b[kBindingVisibilityTexels] = &visibility_;
+            b[kBindingTrianglesTexels] = &batch.triangles;
+            b[kBindingItemsTexels] = &geometry_.items;
+            b[kBindingVertexOutTexels] = &batch.vertexOut;
+            b[kBindingNormalsTexels] = &batch.normals;
+            b[kBindingPositionsTexels] = &batch.positions;
+            b[kBindingFaceColorTexels] = &batch.faceColor;
+            b[kBindingWorkTexels] = &work_;
+            if (!vk::writeDescriptors(ctx_, layout_, s, b)) whole = false;
         }
+        texelViewsWhole_ = whole;
         descriptorsDirty_ = false;
     }
 
@@ -885,7 +918,8 @@ private:
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :
-             {&args_, &raster_, &rasterClipped_, &tiles_, &rasterPeel_, &rasterPeelClipped_, &composite_,
+             {&args_, &raster_[0].raster, &raster_[0].clipped, &raster_[0].peel, &raster_[0].peelClipped,
+              &raster_[1].raster, &raster_[1].clipped, &raster_[1].peel, &raster_[1].peelClipped, &tiles_, &composite_,
               &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
@@ -899,11 +933,17 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     glm::vec4 backgroundColor_{0.0f}; // this frame's
-    vk::Program args_, raster_, rasterClipped_, tiles_, rasterPeel_, rasterPeelClipped_, composite_,
+    // The raster passes (of the opaque triangles and of the peel passes, without
+    // and with clipping), by texel loads (texelLoads).
+    struct RasterPrograms {
+        vk::Program raster, clipped, peel, peelClipped;
+    } raster_[2];
+    const RasterPrograms& rasterPrograms() const { return raster_[texelLoads() ? 1 : 0]; }
+    vk::Program args_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
-    // By transparency, frame model, lighting features and light count (passesFor).
-    std::map<std::array<std::uint32_t, 4>, ModelPasses> passes_;
+    // By transparency, frame model, lighting features, light count and texel loads (passesFor).
+    std::map<std::array<std::uint32_t, 5>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order
@@ -922,6 +962,7 @@ private:
     std::size_t workCapacity_ = 0;
     std::size_t lightBytes_ = 0, uniformLightBytes_ = 0;
     bool descriptorsDirty_ = true;
+    bool texelViewsWhole_ = false; // every texel view covers its whole buffer (writeDescriptors)
 };
 
 } // namespace

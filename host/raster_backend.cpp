@@ -24,7 +24,7 @@
 #include "facets.comp.h"
 #include "peel.frag.h"
 #include "pull.vert.h"
-#include "shade.comp.h"
+#include "composite.comp.h"
 
 namespace vkshade {
 namespace {
@@ -37,12 +37,11 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // The bindings of config.h. kBindingVertexOut and 8-12 are unused here
 // (pointed at the triangles); kBindingFaceColor holds the batch's flat stream
 // once a frame needs it (the triangles until then).
-constexpr std::uint32_t kRasterBindings = kBindingCount;
-constexpr std::array<VkDescriptorType, kRasterBindings> kBindingTypes = [] {
-    std::array<VkDescriptorType, kRasterBindings> t{};
-    t.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    t[kBindingFrame] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    t[kBindingUniformLights] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+constexpr std::uint32_t kRasterBindings = kBindingFirstTexels; // no texel views (config.h)
+constexpr std::array<vk::BindingType, kRasterBindings> kBindingTypes = [] {
+    std::array<vk::BindingType, kRasterBindings> t{};
+    t[kBindingFrame].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    t[kBindingUniformLights].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     return t;
 }();
 constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(DrawPushGpu));
@@ -419,9 +418,8 @@ class RasterBackend final : public BackendImpl {
             peelFirst_ = createPeelRenderPass(ctx, true);
             peelPass_ = createPeelRenderPass(ctx, false);
             peelFrag_ = vk::createShaderModule(ctx, kSpv_peel_frag);
-            // The composite of transparency's layers over the opaque colour (shade.comp, constants 2-6).
-            const std::uint32_t composite[] = {kShadingConstant, 1, 1, 0, kShadeComposite};
-            vk::createComputeProgram(composite_, ctx, layout_, kSpv_shade_comp, kGroupSize2D, kGroupSize2D, composite);
+            // The composite of transparency's layers over the opaque colour.
+            vk::createComputeProgram(composite_, ctx, layout_, kSpv_composite_comp, kGroupSize2D, kGroupSize2D);
             vk::createTimer(timer_, ctx, 8);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
@@ -611,7 +609,7 @@ class RasterBackend final : public BackendImpl {
             vkCmdEndRenderPass(cmd);
             vk::timerMark(timer_, cmd, "layer");
         }
-        // The accumulation into its buffer, then over the opaque colour (shade.comp's composite).
+        // The accumulation into its buffer, then over the opaque colour (composite.comp).
         VkImageMemoryBarrier toCopy = {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
         toCopy.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
         toCopy.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;

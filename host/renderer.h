@@ -80,6 +80,12 @@ struct RendererOptions {
     // model, run passes specialized for it (the fast path); false keeps the
     // passes that handle every model, the reference the tests compare with.
     bool specializeModels = true;
+    // Compute backend, with specializeModels: the passes read their hot
+    // inputs (visibility keys, triangles, items, vertices) through uniform
+    // texel buffer views where every view covers its buffer, else, or with
+    // false, from the storage buffers (the same bits; on lavapipe a texel
+    // fetch costs a fraction of a storage-buffer load).
+    bool texelLoads = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
     std::size_t maxBandRows = 0;
@@ -122,6 +128,7 @@ struct FrameStats {
     std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
     bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
+    bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)
     // and how many of those fell back to exact Phong (docs/scene-format.md).

@@ -9,6 +9,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   fastphong.comp
   tiles.comp
   peelargs.comp
+  composite.comp
   draw.vert
   pull.vert
   draw.frag

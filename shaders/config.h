@@ -137,7 +137,20 @@ VKSHADE_CONST(uint, kBindingPeelArgs, 22u);        // VkDispatchIndirectCommand 
 // homogeneous interpolation (a corner at or behind the eye, or no scanline
 // crossing) to a pass of their own: uint per pixel of the band, its index.
 VKSHADE_CONST(uint, kBindingHomogeneous, 23u);
-VKSHADE_CONST(uint, kBindingCount, 24u);
+// Uniform texel buffer views of buffers above, read by the compute pipeline's
+// passes where their specialization constant 11 says so (texels.h): on
+// lavapipe a texel fetch is one vector gather, a storage-buffer load a loop
+// over the lanes. The raster backend's layout stops before them.
+VKSHADE_CONST(uint, kBindingFirstTexels, 24u);
+VKSHADE_CONST(uint, kBindingVisibilityTexels, 24u); // RG32UI over binding 8: one key
+VKSHADE_CONST(uint, kBindingTrianglesTexels, 25u);  // RGBA32UI over binding 3: one triangle
+VKSHADE_CONST(uint, kBindingItemsTexels, 26u);      // RGBA32UI over binding 4: an item's four vec4s
+VKSHADE_CONST(uint, kBindingVertexOutTexels, 27u);  // RGBA32UI over binding 6: a VertexOut's three
+VKSHADE_CONST(uint, kBindingNormalsTexels, 28u);    // RGBA32UI over binding 2
+VKSHADE_CONST(uint, kBindingPositionsTexels, 29u);  // RGBA32UI over binding 1
+VKSHADE_CONST(uint, kBindingFaceColorTexels, 30u);  // RGBA32UI over binding 7
+VKSHADE_CONST(uint, kBindingWorkTexels, 31u);       // RG32UI over binding 9: one work item
+VKSHADE_CONST(uint, kBindingCount, 32u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);
@@ -157,9 +170,8 @@ VKSHADE_CONST(uint, kFirstLayer, 2u);
 VKSHADE_CONST(uint, kShadeEveryPixel, 0u);
 VKSHADE_CONST(uint, kShadeCoveredTiles, 2u);
 // Transparency: shade the pixels of a peeled layer into the accumulation
-// (every pixel of the band), and composite the accumulation over the colour.
+// (every pixel of the band; composite.comp then puts it over the colour).
 VKSHADE_CONST(uint, kShadeLayer, 3u);
-VKSHADE_CONST(uint, kShadeComposite, 4u);
 // The fast path's layer pass: only the tiles the peel pass flagged.
 VKSHADE_CONST(uint, kShadeLayerTiles, 5u);
 // After a layer: its keys become the previous layer's and are emptied, over

@@ -5,7 +5,7 @@
 // the batch's local triangle. It runs twice over the list: specialized
 // without clipping for the items of unclipped triangles, then with it for the
 // items the clip pass made.
-#include "bindings.h"
+#include "texels.h"
 #include "raster.h"
 
 layout(local_size_x_id = 0) in;
@@ -13,11 +13,11 @@ layout(local_size_x_id = 0) in;
 void main() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
-    uvec2 item = work[i];
+    uvec2 item = workAt(i);
     // Two pipelines share the list: with clipping (kClipping), the items of
     // triangles that needed it; without, all others (bindings.h).
     if (((item.y & kClippedItem) != 0u) != kClipping) return;
-    uvec4 tri = triangles[item.x];
+    uvec4 tri = triangleAt(item.x);
     Setup s;
     if (!setupTriangle(tri, s)) return;
     ivec2 tile = ivec2(item.y & 0xffffu, (item.y & ~kClippedItem) >> 16) * int(kTileSize);

@@ -149,14 +149,14 @@ bool setupTriangle(uvec4 tri, out Setup s) {
     float z[kMaxPolygon];
     if (kClipping) {
         Polygon p;
-        if (!clipTriangle(vertexOut[tri.x].clip, vertexOut[tri.y].clip, vertexOut[tri.z].clip, p)) return false;
+        if (!clipTriangle(vertexClipAt(tri.x), vertexClipAt(tri.y), vertexClipAt(tri.z), p)) return false;
         n = p.n;
         for (int k = 0; k < n; ++k) {
             s.v[k] = snapWindow(p.clip[k]);
             z[k] = p.clip[k].z / p.clip[k].w;
         }
     } else {
-        ivec4 w0 = vertexOut[tri.x].window, w1 = vertexOut[tri.y].window, w2 = vertexOut[tri.z].window;
+        ivec4 w0 = vertexWindowAt(tri.x), w1 = vertexWindowAt(tri.y), w2 = vertexWindowAt(tri.z);
         uint any = uint(w0.w | w1.w | w2.w);
         // Invalid, or wholly outside one plane: the same rejections as clipTriangle's.
         if ((any & kOutcodeInvalid) != 0u || uint(w0.w & w1.w & w2.w) != 0u) return false;

@@ -6,7 +6,7 @@
 // evaluate flat shading once at the facet's centroid; rasterize a small
 // triangle right here, or cut a large one's bounds into 16x16 tiles and append
 // one work item per tile for the raster pass.
-#include "bindings.h"
+#include "texels.h"
 #include "lighting.h"
 #include "raster.h"
 
@@ -14,9 +14,9 @@ layout(local_size_x_id = 0) in;
 
 // t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
-    uvec4 tri = triangles[t];
+    uvec4 tri = triangleAt(t);
     // Transparency: the opaque pass lists the transparent triangles for the peel passes.
-    if (kTriangles == kOpaqueTriangles && !kClipping && items[tri.w].kd.w > 0.0) {
+    if (kTriangles == kOpaqueTriangles && !kClipping && itemAt(tri.w).kd.w > 0.0) {
         transparentList[push.base + push.first + atomicAdd(peelState.count[push.range], 1u)] = t;
         return;
     }
@@ -27,9 +27,9 @@ void setupOne(uint t) {
     }
 
     if (kFrameModel == kFrameModelAny || kFrameModel == kShadingFlat) {
-        ItemGpu m = items[tri.w];
+        ItemGpu m = itemAt(tri.w);
         if (itemModel(m) == kShadingFlat) {
-            vec3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
+            vec3 p0 = positionAt(tri.x).xyz, p1 = positionAt(tri.y).xyz, p2 = positionAt(tri.z).xyz;
             vec3 N = facetNormal(p0, p1, p2);
             faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
         }

@@ -8,7 +8,7 @@
 // depth and the triangle from the visibility key. Fast Phong (fastphong.h)
 // interpolates the weights b themselves, the corners carrying (1, 0, 0),
 // (0, 1, 0) and (0, 0, 1).
-#include "bindings.h"
+#include "texels.h"
 #include "debug.h"
 #include "lighting.h"
 #include "fastphong.h"
@@ -35,11 +35,11 @@ Varying cornerValue(uint vertex, vec3 basis, uint shading) {
         v.a = basis;
         v.b = vec3(0.0);
     } else if (shading == kShadingGouraud) {
-        v.a = vertexOut[vertex].color.xyz;
+        v.a = vertexColorAt(vertex).xyz;
         v.b = vec3(0.0);
     } else {
-        v.a = normals[vertex].xyz;
-        v.b = positions[vertex].xyz;
+        v.a = normalAt(vertex).xyz;
+        v.b = positionAt(vertex).xyz;
     }
     v.w = 1.0;
     return v;
@@ -118,17 +118,18 @@ struct TriangleData {
 TriangleData loadTriangle(uint t) {
     TriangleData d;
     const bool mayInterpolate = frameMayInterpolate();
-    // Without corners only the draw item is read (one component, not four).
+    // Without corners only the draw item is read (from the storage buffer,
+    // one component, not four; a texel fetch reads the whole texel at once).
     if (mayInterpolate || kWireframe)
-        d.tri = triangles[t];
+        d.tri = triangleAt(t);
     else
-        d.tri = uvec4(0u, 0u, 0u, triangles[t].w);
-    d.m = items[d.tri.w];
+        d.tri = uvec4(0u, 0u, 0u, kTexelLoads ? triangleAt(t).w : triangles[t].w);
+    d.m = itemAt(d.tri.w);
     d.shading = itemModel(d.m);
     if (mayInterpolate || kWireframe) {
-        d.c0 = vertexOut[d.tri.x].clip;
-        d.c1 = vertexOut[d.tri.y].clip;
-        d.c2 = vertexOut[d.tri.z].clip;
+        d.c0 = vertexClipAt(d.tri.x);
+        d.c1 = vertexClipAt(d.tri.y);
+        d.c2 = vertexClipAt(d.tri.z);
     }
     if (mayInterpolate) {
         d.A0 = cornerValue(d.tri.x, vec3(1, 0, 0), d.shading);
@@ -205,7 +206,7 @@ void shadeTriangle(TriangleData d, uint64_t key0, uint64_t key1, ivec2 p0, ivec2
     }
     if (frameMayUse(kShadingFlat))
         for (uint once = shading == kShadingFlat ? 1u : 0u; once > 0u; --once) {
-            color0 = faceColor[uint(key0 & 0xffffffffUL) - push.base].xyz;
+            color0 = faceColorAt(uint(key0 & 0xffffffffUL) - push.base).xyz;
             color1 = color0;
         }
     if (frameMayUse(kShadingDepth))
@@ -247,8 +248,8 @@ void shadeTriangle(TriangleData d, uint64_t key0, uint64_t key1, ivec2 p0, ivec2
                     uint g = uint(key0 & 0xffffffffUL);
                     bool exact = (fastPhong.exact[g / 32u] & (1u << (g % 32u))) != 0u;
                     uvec4 tri = d.tri;
-                    vec3 P0 = positions[tri.x].xyz, P1 = positions[tri.y].xyz, P2 = positions[tri.z].xyz;
-                    vec3 N0 = normals[tri.x].xyz, N1 = normals[tri.y].xyz, N2 = normals[tri.z].xyz;
+                    vec3 P0 = positionAt(tri.x).xyz, P1 = positionAt(tri.y).xyz, P2 = positionAt(tri.z).xyz;
+                    vec3 N0 = normalAt(tri.x).xyz, N1 = normalAt(tri.y).xyz, N2 = normalAt(tri.z).xyz;
                     color0 = fastPhongColor(v0.a, P0, P1, P2, N0, N1, N2, d.m, exact);
                     if (kPair) color1 = fastPhongColor(v1.a, P0, P1, P2, N0, N1, N2, d.m, exact);
                 }
@@ -291,17 +292,12 @@ void main() {
         layerKeys[index] = ~uint64_t(0);
         return;
     }
-    if (kShadeMode == kShadeComposite) { // the transparent layers over what lies behind them
-        vec4 a = accum[index];
-        colorOut[index] = vec4(a.xyz + (1.0 - a.w) * colorOut[index].xyz, 1.0);
-        return;
-    }
     // A layer pass shades the transparent surface its peel pass found; the
     // second pixel of a pair is the next one of the row, if the row has it.
     ivec2 pixel1 = pixel + ivec2(1, 0);
     bool second = kPair && pixel1.x < int(frame.size.x);
-    uint64_t key0 = layer ? layerKeys[index] : visibility[index], key1 = ~uint64_t(0);
-    if (kPair) key1 = visibility[second ? index + 1u : index];
+    uint64_t key0 = layer ? layerKeys[index] : keyAt(index), key1 = ~uint64_t(0);
+    if (kPair) key1 = keyAt(second ? index + 1u : index);
     // One dispatch per batch: it shades the pixels its triangles won (and, for
     // the first batch, the uncovered ones); the other pixels belong to others.
     uint t0 = uint(key0 & 0xffffffffUL) - push.base, t1 = uint(key1 & 0xffffffffUL) - push.base;

@@ -168,6 +168,50 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// The passes read their inputs through texel views of the storage buffers
+// (texels.h) where every view covers its buffer: the bits of the same passes
+// reading the storage buffers, in every model, with objects cut by the near
+// plane (the clip pass), several draw items, transparency (the peel passes),
+// large triangles (pixel pairs) and the wireframe overlay.
+TEST(FastPaths, TexelLoadsGiveTheStorageBufferBits) {
+    RendererOptions o;
+    o.validation = true;
+    o.texelLoads = false;
+    Renderer storage(o);
+    Renderer& texels = rendererFor(Backend::Compute);
+    auto check = [&](const Scene& scene, const Geometry& g) {
+        const FrameParams frame = frameFromScene(scene, g);
+        storage.upload(g);
+        texels.upload(g);
+        Image expected = storage.render(frame), image = texels.render(frame);
+        EXPECT_FALSE(storage.stats().texelLoads);
+        EXPECT_TRUE(texels.stats().texelLoads) << "not a valuable test: the passes read the storage buffers";
+        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the storage-buffer reads";
+        EXPECT_GT(countNonBackground(image, scene.background), image.pixels.size() / 4)
+            << "not a valuable test: the image is mostly background";
+    };
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Normals,
+                          Shading::Depth, Shading::Triangles, Shading::PhongFast})
+        for (bool nearCut : {false, true}) {
+            SCOPED_TRACE(std::string(toString(model)) + (nearCut ? " near cut" : " outside"));
+            World w = world(model, nearCut);
+            w.scene.interpolation = nearCut ? Interpolation::Perspective : Interpolation::Screen;
+            check(w.scene, w.geometry);
+            SCOPED_TRACE("transparent");
+            w.scene.objects[0].material.transparency = 0.5f;
+            check(w.scene, w.geometry);
+        }
+    for (Shading model : {Shading::Gouraud, Shading::Flat}) {
+        SCOPED_TRACE(std::string(toString(model)) + " large triangles, wireframe");
+        Scene s = sphereScene(161, 121, model, Interpolation::Perspective);
+        s.wireframe = true;
+        check(s, buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(24))}));
+        EXPECT_TRUE(texels.stats().shadePairs) << "not a valuable test: one pixel per invocation";
+    }
+    for (Renderer* r : {&storage, &texels})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // The lighting features a frame uses (a spot light, a Blinn material,
 // two-sided lighting) specialize the passes too: the same bits as the passes
 // that carry every feature, in each model, each feature alone and all three.

@@ -7,11 +7,33 @@
 #include "check.h"
 
 namespace vk {
+namespace {
 
-void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const VkDescriptorType> bindings,
+void destroyViews(PipelineLayout& pl, const Context& ctx) {
+    for (std::vector<VkBufferView>& set : pl.views)
+        for (VkBufferView& v : set) {
+            if (v) vkDestroyBufferView(ctx.device, v, nullptr);
+            v = VK_NULL_HANDLE;
+        }
+}
+
+// Bytes of one texel of the formats texel bindings use.
+VkDeviceSize texelBytes(VkFormat format) {
+    switch (format) {
+    case VK_FORMAT_R32_UINT: return 4;
+    case VK_FORMAT_R32G32_UINT: return 8;
+    case VK_FORMAT_R32G32B32A32_UINT:
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    default: throw std::logic_error("texel binding: unsupported view format");
+    }
+}
+
+} // namespace
+
+void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const BindingType> bindings,
                           VkShaderStageFlags stages, std::uint32_t pushConstantSize) {
     std::vector<VkDescriptorSetLayoutBinding> b(bindings.size());
-    for (std::uint32_t i = 0; i < bindings.size(); ++i) b[i] = {i, bindings[i], 1, stages, nullptr};
+    for (std::uint32_t i = 0; i < bindings.size(); ++i) b[i] = {i, bindings[i].type, 1, stages, nullptr};
     VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     setInfo.bindingCount = std::uint32_t(b.size());
     setInfo.pBindings = b.data();
@@ -25,21 +47,27 @@ void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<cons
     layoutInfo.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &pl.layout));
 
-    pl.types.assign(bindings.begin(), bindings.end());
+    for (const BindingType& t : bindings) {
+        pl.types.push_back(t.type);
+        pl.texelFormats.push_back(t.texelFormat);
+    }
     pl.pushConstantSize = pushConstantSize;
     allocateSets(pl, ctx, 1);
 }
 
 void allocateSets(PipelineLayout& pl, const Context& ctx, std::uint32_t count) {
     if (count == 0) throw std::logic_error("allocateSets: at least one set");
+    destroyViews(pl, ctx);
     if (pl.pool) vkDestroyDescriptorPool(ctx.device, pl.pool, nullptr);
     pl.pool = VK_NULL_HANDLE;
     pl.sets.clear();
-    std::uint32_t uniforms = 0, storage = 0;
-    for (VkDescriptorType t : pl.types) (t == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ? uniforms : storage)++;
     std::vector<VkDescriptorPoolSize> sizes;
-    if (uniforms) sizes.push_back({VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms * count});
-    if (storage) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storage * count});
+    for (VkDescriptorType t : pl.types) {
+        auto same = [&](const VkDescriptorPoolSize& s) { return s.type == t; };
+        auto it = std::find_if(sizes.begin(), sizes.end(), same);
+        if (it == sizes.end()) it = sizes.insert(sizes.end(), {t, 0});
+        it->descriptorCount += count;
+    }
     VkDescriptorPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     poolInfo.maxSets = count;
     poolInfo.poolSizeCount = std::uint32_t(sizes.size());
@@ -54,31 +82,53 @@ void allocateSets(PipelineLayout& pl, const Context& ctx, std::uint32_t count) {
     std::vector<VkDescriptorSet> sets(count);
     VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, sets.data()));
     pl.sets = std::move(sets);
+    pl.views.assign(count, std::vector<VkBufferView>(pl.types.size(), VK_NULL_HANDLE));
 }
 
 void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx) {
+    destroyViews(pl, ctx);
     if (pl.pool) vkDestroyDescriptorPool(ctx.device, pl.pool, nullptr);
     if (pl.layout) vkDestroyPipelineLayout(ctx.device, pl.layout, nullptr);
     if (pl.setLayout) vkDestroyDescriptorSetLayout(ctx.device, pl.setLayout, nullptr);
     pl = {};
 }
 
-void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
+bool writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
                       std::span<const Buffer* const> buffers) {
     if (buffers.size() != pl.types.size() || set >= pl.sets.size())
         throw std::logic_error("writeDescriptors: every binding of an existing set must be given a buffer");
     std::vector<VkDescriptorBufferInfo> infos(buffers.size());
     std::vector<VkWriteDescriptorSet> writes(buffers.size());
+    std::vector<VkBufferView>& views = pl.views[set];
+    bool whole = true;
     for (std::uint32_t i = 0; i < buffers.size(); ++i) {
-        infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstSet = pl.sets[set];
         writes[i].dstBinding = i;
         writes[i].descriptorCount = 1;
         writes[i].descriptorType = pl.types[i];
-        writes[i].pBufferInfo = &infos[i];
+        if (pl.types[i] == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+            // At most maxTexelBufferElements texels, a whole number of them.
+            const VkDeviceSize texel = texelBytes(pl.texelFormats[i]);
+            const VkDeviceSize texels =
+                std::min<VkDeviceSize>(buffers[i]->size / texel, ctx.properties.limits.maxTexelBufferElements);
+            if (texels == 0) throw std::logic_error("writeDescriptors: a texel binding's buffer holds no texel");
+            whole = whole && texels * texel == buffers[i]->size;
+            if (views[i]) vkDestroyBufferView(ctx.device, views[i], nullptr);
+            views[i] = VK_NULL_HANDLE;
+            VkBufferViewCreateInfo info = {VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+            info.buffer = buffers[i]->buffer;
+            info.format = pl.texelFormats[i];
+            info.range = texels * texel;
+            VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &views[i]));
+            writes[i].pTexelBufferView = &views[i];
+        } else {
+            infos[i] = {buffers[i]->buffer, 0, VK_WHOLE_SIZE};
+            writes[i].pBufferInfo = &infos[i];
+        }
     }
     vkUpdateDescriptorSets(ctx.device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);
+    return whole;
 }
 
 VkShaderModule createShaderModule(const Context& ctx, std::span<const std::uint32_t> spirv) {

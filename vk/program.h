@@ -1,5 +1,6 @@
 // Compute programs: one SPIR-V module and pipeline per pass, all sharing one
-// descriptor set layout of storage/uniform buffers and one push-constant range.
+// descriptor set layout of storage/uniform buffers (and uniform texel buffer
+// views of some of them) and one push-constant range.
 #pragma once
 
 #include <cstdint>
@@ -18,12 +19,21 @@ struct PipelineLayout {
     VkDescriptorPool pool = VK_NULL_HANDLE;
     std::vector<VkDescriptorSet> sets; // one per geometry batch
     std::vector<VkDescriptorType> types;
+    std::vector<VkFormat> texelFormats; // per binding: the view format of a uniform texel buffer
+    std::vector<std::vector<VkBufferView>> views; // per set: the views its texel bindings point at
     std::uint32_t pushConstantSize = 0;
+};
+
+// A binding of the set layout: a uniform or storage buffer, or a uniform texel
+// buffer (a view of a buffer in `texelFormat`).
+struct BindingType {
+    VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    VkFormat texelFormat = VK_FORMAT_UNDEFINED;
 };
 
 // bindings[i] is the descriptor type at binding i (one descriptor each), visible
 // to the stages given; one descriptor set is allocated for it.
-void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const VkDescriptorType> bindings,
+void createPipelineLayout(PipelineLayout& pl, const Context& ctx, std::span<const BindingType> bindings,
                           VkShaderStageFlags stages, std::uint32_t pushConstantSize);
 void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx);
 
@@ -31,9 +41,13 @@ void destroyPipelineLayout(PipelineLayout& pl, const Context& ctx);
 // No set may be in use by pending GPU work.
 void allocateSets(PipelineLayout& pl, const Context& ctx, std::uint32_t count);
 
-// Points binding i of set `set` at buffers[i] (whole buffer). Every binding
-// must be given. The set must not be in use by pending GPU work.
-void writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
+// Points binding i of set `set` at buffers[i] (whole buffer; a texel binding
+// at a new view of it, which covers as much of it as the device's
+// maxTexelBufferElements allows). Every binding must be given; a texel
+// binding's buffer needs VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT. The set
+// must not be in use by pending GPU work. Returns whether every view covers
+// its whole buffer.
+bool writeDescriptors(const Context& ctx, PipelineLayout& pl, std::uint32_t set,
                       std::span<const Buffer* const> buffers);
 
 struct Program {
