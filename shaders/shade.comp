@@ -315,27 +315,31 @@ void main() {
         shadeTriangle(d, key0, key1, pixel, pixel1, color0, c1, h0, g1);
         kt = d.m.kd.w;
     }
-    // A pair: the pixels still to shade; each trip shades those of one triangle.
-    uint pending = (write0 && key0 != ~uint64_t(0) ? 1u : 0u) | (write1 && key1 != ~uint64_t(0) ? 2u : 0u);
-    while (kPair && pending != 0u) {
-        uint t = (pending & 1u) != 0u ? t0 : t1;
-        uint mine = ((pending & 1u) != 0u && t0 == t ? 1u : 0u) | ((pending & 2u) != 0u && t1 == t ? 2u : 0u);
-        pending &= ~mine;
-        TriangleData d = loadTriangle(t);
-        vec3 c0, c1;
-        bool g0, g1;
-        bool first = (mine & 1u) != 0u; // else the second pixel alone, shaded as the first
-        shadeTriangle(d, first ? key0 : key1, key1, first ? pixel : pixel1, pixel1, c0, c1, g0, g1);
-        if (first) {
-            color0 = c0;
-            h0 = g0;
-        } else {
-            color1 = c0;
-            h1 = g0;
-        }
-        if (mine == 3u) {
-            color1 = c1;
-            h1 = g1;
+    // A pair: the triangle of pixel 0 if it is to be shaded, else pixel 1's,
+    // else the batch's first (and its key, so that every read stays in range;
+    // the colours are dropped), for both pixels, with no control flow around
+    // it: lavapipe pays for masking the code inside a loop or an if, even where
+    // every lane runs it (the full-screen triangle at 1920x1080, constant
+    // shading's shade pass: 11.5 ms in a loop over the pair's triangles, 9.8
+    // without; Gouraud's 21.7 and 19.5).
+    bool shade0 = write0 && key0 != ~uint64_t(0), shade1 = write1 && key1 != ~uint64_t(0);
+    if (kPair) {
+        uint tA = shade0 ? t0 : shade1 ? t1 : 0u;
+        uint64_t kA = shade0 ? key0 : shade1 ? key1 : uint64_t(push.base), kB = shade1 ? key1 : kA;
+        TriangleData d = loadTriangle(tA);
+        vec3 cA, cB;
+        bool gA, gB;
+        shadeTriangle(d, kA, kB, shade0 ? pixel : pixel1, pixel1, cA, cB, gA, gB);
+        color0 = shade0 ? cA : color0;
+        h0 = shade0 && gA;
+        color1 = shade1 && t1 == tA ? (shade0 ? cB : cA) : color1;
+        h1 = shade1 && t1 == tA && (shade0 ? gB : gA);
+        // A pair split between two triangles: the second pixel's, in one more trip.
+        for (uint once = shade0 && shade1 && t1 != t0 ? 1u : 0u; once > 0u; --once) {
+            TriangleData e = loadTriangle(t1);
+            shadeTriangle(e, key1, key1, pixel1, pixel1, cA, cB, gA, gB);
+            color1 = cA;
+            h1 = gA;
         }
     }
     if (kDeferHomogeneous) { // left to the homogeneous pass
