@@ -37,7 +37,9 @@ constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
     for (auto [binding, format] : {std::pair{kBindingVisibilityTexels, two}, {kBindingTrianglesTexels, four},
                                    {kBindingItemsTexels, four}, {kBindingVertexOutTexels, four},
                                    {kBindingNormalsTexels, four}, {kBindingPositionsTexels, four},
-                                   {kBindingFaceColorTexels, four}, {kBindingWorkTexels, two}})
+                                   {kBindingFaceColorTexels, four}, {kBindingWorkTexels, two},
+                                   {kBindingTileListTexels, VK_FORMAT_R32_UINT},
+                                   {kBindingCountersTexels, VK_FORMAT_R32_UINT}})
         t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
     return t;
 }();
@@ -127,8 +129,7 @@ public:
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
             createUniformLights(uniformLights_, ctx);
-            vk::createBuffer(counters_, ctx, sizeof(Counters),
-                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+            vk::createBuffer(counters_, ctx, sizeof(Counters), kTexelReadUsage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                              vk::MemoryUse::Device);
         } catch (...) {
             destroy();
@@ -688,7 +689,7 @@ private:
         if (banded) vk::createBuffer(image_, ctx_, row * height, 0, vk::MemoryUse::Device);
         const std::size_t tiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize);
         vk::createBuffer(tileFlags_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
-        vk::createBuffer(tileList_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        vk::createBuffer(tileList_, ctx_, tiles * 4, kTexelReadUsage, vk::MemoryUse::Device);
         bandRows_ = std::uint32_t(rows);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
@@ -896,6 +897,8 @@ private:
             b[kBindingPositionsTexels] = &batch.positions;
             b[kBindingFaceColorTexels] = &batch.faceColor;
             b[kBindingWorkTexels] = &work_;
+            b[kBindingTileListTexels] = &tileList_;
+            b[kBindingCountersTexels] = &counters_;
             if (!vk::writeDescriptors(ctx_, layout_, s, b)) whole = false;
         }
         texelViewsWhole_ = whole;

@@ -273,8 +273,8 @@ void main() {
     if (kShadeMode == kShadeCoveredTiles || kShadeMode == kShadeCoveredPairs || kShadeMode == kShadeLayerTiles ||
         kShadeMode == kShadeMoveKeysTiles) {
         uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * (push.stride / kGroupSize1D);
-        if (group >= counters.tileCount) return;
-        uint tile = tileList[group];
+        if (group >= tileCount()) return;
+        uint tile = tileAt(group);
         uvec2 within = kPair ? gl_LocalInvocationID.xy * uvec2(2, 1) : gl_LocalInvocationID.xy;
         local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + within;
     }

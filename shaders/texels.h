@@ -23,6 +23,8 @@ layout(set = 0, binding = kBindingNormalsTexels) uniform usamplerBuffer normalsT
 layout(set = 0, binding = kBindingPositionsTexels) uniform usamplerBuffer positionsTexels;
 layout(set = 0, binding = kBindingFaceColorTexels) uniform usamplerBuffer faceColorTexels;
 layout(set = 0, binding = kBindingWorkTexels) uniform usamplerBuffer workTexels;
+layout(set = 0, binding = kBindingTileListTexels) uniform usamplerBuffer tileListTexels;
+layout(set = 0, binding = kBindingCountersTexels) uniform usamplerBuffer countersTexels;
 
 // Texel k of a view (a buffer element of 16 or 8 bytes), as 32-bit words.
 uvec4 texel(usamplerBuffer view, uint k) {
@@ -74,6 +76,15 @@ vec4 faceColorAt(uint t) {
 
 uvec2 workAt(uint i) {
     return kTexelLoads ? texel(workTexels, i).xy : work[i];
+}
+
+// The covered tiles' list and count (written by tiles.comp before the shade pass).
+uint tileAt(uint i) {
+    return kTexelLoads ? texel(tileListTexels, i).x : tileList[i];
+}
+
+uint tileCount() {
+    return kTexelLoads ? texel(countersTexels, kTileCountWord).x : counters.tileCount;
 }
 
 #endif

@@ -6,6 +6,7 @@
 #include "config.h"
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <glm/glm.hpp>
 namespace vkshade::gpu {
 using vec4 = glm::vec4;
@@ -84,6 +85,7 @@ static_assert(sizeof(VertexOut) == 48);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
 static_assert(sizeof(Counters) == 96);
+static_assert(offsetof(Counters, tileCount) == 4 * kTileCountWord);
 } // namespace vkshade::gpu
 #endif
 
