@@ -139,7 +139,7 @@ TriangleData loadTriangle(uint t) {
     return d;
 }
 
-// Interpolated value at the pixel centre. The lecture's form: the scanline
+// The interpolated value at a pixel centre, in two halves. The lecture's form: the scanline
 // through the centre crosses two edges of the triangle, giving I4 and I5, and
 // Ip follows along the scanline between them; perspective mode carries V/w and
 // 1/w. The linear function is the same over the whole triangle, so clipping
@@ -149,31 +149,47 @@ TriangleData loadTriangle(uint t) {
 // true).
 // (No local arrays here: lavapipe initialises every local array of a shader
 // for each invocation.)
-Varying interpolatePixel(TriangleData d, ivec2 pixel, out bool homogeneous) {
-    vec4 c0 = d.c0, c1 = d.c1, c2 = d.c2;
-    Varying A0 = d.A0, A1 = d.A1, A2 = d.A2;
+// The first half: where the scanline ys crosses the triangle's edges (x4, I4
+// and x5, I5), the same for every pixel of the row (a pixel pair shares it).
+struct RowCrossings {
+    float x4, x5;
+    Varying v4, v5;
+    bool inFront; // every corner in front of the eye (else no window-space corners)
+};
+
+RowCrossings rowCrossings(TriangleData d, float ys) {
+    RowCrossings r;
     bool perspective = frame.options.x == kInterpolationPerspective;
-    float ys = float(pixel.y) + 0.5, xp = float(pixel.x) + 0.5;
-    float x4 = 3.0e38, x5 = -3.0e38;
-    Varying v4 = A0, v5 = A0;
-    bool inFront = c0.w > 0.0 && c1.w > 0.0 && c2.w > 0.0;
-    if (inFront) {
-        Corner k0 = corner(c0, A0, perspective), k1 = corner(c1, A1, perspective), k2 = corner(c2, A2, perspective);
-        crossEdge(k0, k1, ys, x4, v4, x5, v5);
-        crossEdge(k1, k2, ys, x4, v4, x5, v5);
-        crossEdge(k2, k0, ys, x4, v4, x5, v5);
+    r.x4 = 3.0e38;
+    r.x5 = -3.0e38;
+    r.v4 = d.A0;
+    r.v5 = d.A0;
+    r.inFront = d.c0.w > 0.0 && d.c1.w > 0.0 && d.c2.w > 0.0;
+    if (r.inFront) {
+        Corner k0 = corner(d.c0, d.A0, perspective), k1 = corner(d.c1, d.A1, perspective),
+               k2 = corner(d.c2, d.A2, perspective);
+        crossEdge(k0, k1, ys, r.x4, r.v4, r.x5, r.v5);
+        crossEdge(k1, k2, ys, r.x4, r.v4, r.x5, r.v5);
+        crossEdge(k2, k0, ys, r.x4, r.v4, r.x5, r.v5);
     }
-    Varying r = scanlineInterpolate(v4, x4, v5, x5, xp);
+    return r;
+}
+
+// The second half: Ip at the pixel of that row.
+Varying pixelValue(TriangleData d, RowCrossings c, ivec2 pixel, out bool homogeneous) {
+    bool perspective = frame.options.x == kInterpolationPerspective;
+    float xp = float(pixel.x) + 0.5;
+    Varying r = scanlineInterpolate(c.v4, c.x4, c.v5, c.x5, xp);
     if (perspective) {
         r.a /= r.w;
         r.b /= r.w;
     }
-    bool needed = !inFront || x4 > x5;
+    bool needed = !c.inFront || c.x4 > c.x5;
     homogeneous = kDeferHomogeneous && needed;
     // A loop, not a branch, so that lavapipe skips it when no lane needs it.
     if (!kDeferHomogeneous)
         for (uint once = needed ? 1u : 0u; once > 0u; --once)
-            r = homogeneousInterpolate(c0, c1, c2, A0, A1, A2, pixel, perspective);
+            r = homogeneousInterpolate(d.c0, d.c1, d.c2, d.A0, d.A1, d.A2, pixel, perspective);
     return r;
 }
 
@@ -227,8 +243,10 @@ void shadeTriangle(TriangleData d, uint64_t key0, uint64_t key1, ivec2 p0, ivec2
                             : 0u;
     if (mayInterpolate) {
         for (uint once = 0u; once < interpolated; ++once) {
-            Varying v0 = interpolatePixel(d, p0, h0), v1;
-            if (kPair) v1 = interpolatePixel(d, p1, h1);
+            // A pair's pixels are neighbours in one row: its edge crossings serve both.
+            RowCrossings row = rowCrossings(d, float(p0.y) + 0.5);
+            Varying v0 = pixelValue(d, row, p0, h0), v1;
+            if (kPair) v1 = pixelValue(d, row, p1, h1);
             if (shading == kShadingGouraud) {
                 color0 = v0.a;
                 color1 = v1.a;
