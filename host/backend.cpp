@@ -183,7 +183,10 @@ bool uploadLights(const vk::Context& ctx, VkCommandPool pool, vk::Buffer& lights
     if (lights.size < bytes) {
         vkDeviceWaitIdle(ctx.device);
         vk::destroyBuffer(lights, ctx);
-        vk::createBuffer(lights, ctx, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        // The compute passes may read it through a texel view too (texels.h).
+        vk::createBuffer(lights, ctx, bytes,
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                         vk::MemoryUse::Device);
         recreated = true;
     }
     vk::uploadBuffer(ctx, pool, lights, data.data(), bytes);

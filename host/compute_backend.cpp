@@ -39,7 +39,7 @@ constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
                                    {kBindingNormalsTexels, four}, {kBindingPositionsTexels, four},
                                    {kBindingFaceColorTexels, four}, {kBindingWorkTexels, two},
                                    {kBindingTileListTexels, VK_FORMAT_R32_UINT},
-                                   {kBindingCountersTexels, VK_FORMAT_R32_UINT}})
+                                   {kBindingCountersTexels, VK_FORMAT_R32_UINT}, {kBindingLightsTexels, four}})
         t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
     return t;
 }();
@@ -899,6 +899,7 @@ private:
             b[kBindingWorkTexels] = &work_;
             b[kBindingTileListTexels] = &tileList_;
             b[kBindingCountersTexels] = &counters_;
+            b[kBindingLightsTexels] = &lights_;
             if (!vk::writeDescriptors(ctx_, layout_, s, b)) whole = false;
         }
         texelViewsWhole_ = whole;

@@ -153,7 +153,8 @@ VKSHADE_CONST(uint, kBindingWorkTexels, 31u);       // RG32UI over binding 9: on
 VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: one covered tile
 VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)
-VKSHADE_CONST(uint, kBindingCount, 34u);
+VKSHADE_CONST(uint, kBindingLightsTexels, 34u);     // RGBA32UI over binding 5: a LightGpu's four vec4s
+VKSHADE_CONST(uint, kBindingCount, 35u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);

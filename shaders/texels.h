@@ -25,6 +25,7 @@ layout(set = 0, binding = kBindingFaceColorTexels) uniform usamplerBuffer faceCo
 layout(set = 0, binding = kBindingWorkTexels) uniform usamplerBuffer workTexels;
 layout(set = 0, binding = kBindingTileListTexels) uniform usamplerBuffer tileListTexels;
 layout(set = 0, binding = kBindingCountersTexels) uniform usamplerBuffer countersTexels;
+layout(set = 0, binding = kBindingLightsTexels) uniform usamplerBuffer lightsTexels;
 
 // Texel k of a view (a buffer element of 16 or 8 bytes), as 32-bit words.
 uvec4 texel(usamplerBuffer view, uint k) {
@@ -86,5 +87,25 @@ uint tileAt(uint i) {
 uint tileCount() {
     return kTexelLoads ? texel(countersTexels, kTileCountWord).x : counters.tileCount;
 }
+
+// Light i of the passes specialized to the light count (lights.h). Through
+// the texel view of the storage buffer's lights rather than the uniform
+// array: lavapipe 22.3 inlines the uniform values at constant offsets that a
+// shader's branches test (a light's w, its attenuation terms) and, when that
+// shrinks the shader enough, specializes the pipeline again at every bind:
+// a compile, or with Mesa's disk cache a hit that cost the Gouraud vertex
+// pass about 2 ms a frame and Phong's shade pass more. A texel fetch is no
+// uniform load, and at a constant index still one gather.
+LightGpu texelLightAt(uint i) {
+    if (!kTexelLoads || kStorageLights) return lightAt(i);
+    LightGpu l;
+    l.position = uintBitsToFloat(texel(lightsTexels, 4u * i));
+    l.intensity = uintBitsToFloat(texel(lightsTexels, 4u * i + 1u));
+    l.attenuation = uintBitsToFloat(texel(lightsTexels, 4u * i + 2u));
+    l.spot = uintBitsToFloat(texel(lightsTexels, 4u * i + 3u));
+    return l;
+}
+#undef VKSHADE_LIGHT
+#define VKSHADE_LIGHT(i) texelLightAt(i)
 
 #endif
