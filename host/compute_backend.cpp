@@ -103,20 +103,21 @@ public:
             vk::createPipelineLayout(layout_, ctx, kBindingTypes, VK_SHADER_STAGE_COMPUTE_BIT, sizeof(PassPush));
             vk::createComputeProgram(args_, ctx, layout_, kSpv_args_comp, 1, 1);
             createFastPhong(fastPhong_, ctx, layout_);
-            // The raster passes, reading storage buffers or texel views
-            // (constant 11, texels.h). Constants 2-11 of bindings.h: any model
+            // The raster passes. Constants 2-8 of bindings.h: any model
             // (unused), clipping, storage lights and lighting (unused); with
-            // transparency, the peel passes' (constant 8), without and with clipping.
-            for (std::uint32_t t : {0u, 1u}) {
-                auto make = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which) {
-                    const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, t};
-                    vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
-                };
-                make(raster_[t].raster, 0, kEveryTriangle);
-                make(raster_[t].clipped, 1, kEveryTriangle);
-                make(raster_[t].peel, 0, kPeelTriangles);
-                make(raster_[t].peelClipped, 1, kPeelTriangles);
-            }
+            // transparency, the peel passes' (constant 8), without and with
+            // clipping. They read the storage buffers (constant 11 of
+            // texels.h left off): they read once per work item, and texel
+            // views measured no faster (full-screen raster pass at 1920x1080
+            // 10.7 ms either way, at 3840x2160 49.3).
+            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which) {
+                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which};
+                vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
+            };
+            makeRaster(raster_, 0, kEveryTriangle);
+            makeRaster(rasterClipped_, 1, kEveryTriangle);
+            makeRaster(rasterPeel_, 0, kPeelTriangles);
+            makeRaster(rasterPeelClipped_, 1, kPeelTriangles);
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
             vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
@@ -542,7 +543,6 @@ private:
                                     nullptr);
         };
 
-        const RasterPrograms& raster = rasterPrograms();
         std::size_t r = 0;
         for (std::uint32_t b = 0; b < geometry_.batches.size(); ++b) {
             const GpuBatch& batch = geometry_.batches[b];
@@ -555,8 +555,7 @@ private:
             }
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
-                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster.raster,
-                                     &raster.clipped},
+                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster_, &rasterClipped_},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -769,8 +768,7 @@ private:
             transferToShader();
             // The transparent triangles through setup, clip and raster in peel mode; their item
             // counts go to the layer's own slots of rangeCounts_.
-            const RasterPrograms& raster = rasterPrograms();
-            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &raster.peel, &raster.peelClipped, true};
+            const RangePrograms peel = {&passes.peelSetup, &passes.peelClip, &rasterPeel_, &rasterPeelClipped_, true};
             const std::size_t slots = std::size_t(bandCount()) * ranges_.size();
             for (std::size_t r = 0; r < ranges_.size(); ++r) {
                 if (r == 0 || ranges_[r].batch != ranges_[r - 1].batch)
@@ -922,8 +920,7 @@ private:
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :
-             {&args_, &raster_[0].raster, &raster_[0].clipped, &raster_[0].peel, &raster_[0].peelClipped,
-              &raster_[1].raster, &raster_[1].clipped, &raster_[1].peel, &raster_[1].peelClipped, &tiles_, &composite_,
+             {&args_, &raster_, &rasterClipped_, &rasterPeel_, &rasterPeelClipped_, &tiles_, &composite_,
               &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
@@ -937,13 +934,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     glm::vec4 backgroundColor_{0.0f}; // this frame's
-    // The raster passes (of the opaque triangles and of the peel passes, without
-    // and with clipping), by texel loads (texelLoads).
-    struct RasterPrograms {
-        vk::Program raster, clipped, peel, peelClipped;
-    } raster_[2];
-    const RasterPrograms& rasterPrograms() const { return raster_[texelLoads() ? 1 : 0]; }
-    vk::Program args_, tiles_, composite_,
+    vk::Program args_, raster_, rasterClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count and texel loads (passesFor).

@@ -149,7 +149,7 @@ VKSHADE_CONST(uint, kBindingVertexOutTexels, 27u);  // RGBA32UI over binding 6: 
 VKSHADE_CONST(uint, kBindingNormalsTexels, 28u);    // RGBA32UI over binding 2
 VKSHADE_CONST(uint, kBindingPositionsTexels, 29u);  // RGBA32UI over binding 1
 VKSHADE_CONST(uint, kBindingFaceColorTexels, 30u);  // RGBA32UI over binding 7
-VKSHADE_CONST(uint, kBindingWorkTexels, 31u);       // RG32UI over binding 9: one work item
+VKSHADE_CONST(uint, kBindingWorkTexels, 31u);       // RG32UI over binding 9: one work item (raster.comp, not read: see there)
 VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: one covered tile
 VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)

@@ -13,6 +13,8 @@ layout(local_size_x_id = 0) in;
 void main() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
+    // The host leaves this pass's texel loads off (constant 11): it reads once
+    // per work item, and the views measured no faster here.
     uvec2 item = workAt(i);
     // Two pipelines share the list: with clipping (kClipping), the items of
     // triangles that needed it; without, all others (bindings.h).
