@@ -37,7 +37,7 @@ constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
     for (auto [binding, format] : {std::pair{kBindingVisibilityTexels, two}, {kBindingTrianglesTexels, four},
                                    {kBindingItemsTexels, four}, {kBindingVertexOutTexels, four},
                                    {kBindingNormalsTexels, four}, {kBindingPositionsTexels, four},
-                                   {kBindingFaceColorTexels, four}, {kBindingWorkTexels, two},
+                                   {kBindingFaceColorTexels, four},
                                    {kBindingTileListTexels, VK_FORMAT_R32_UINT},
                                    {kBindingCountersTexels, VK_FORMAT_R32_UINT}, {kBindingLightsTexels, four}})
         t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
@@ -832,7 +832,7 @@ private:
         workCapacity_ = 0;
         descriptorsDirty_ = true;
         std::size_t capacity = std::min(maxWorkCapacity(), items + items / 4);
-        vk::createBuffer(work_, ctx_, capacity * 8, kTexelReadUsage, vk::MemoryUse::Device);
+        vk::createBuffer(work_, ctx_, capacity * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         workCapacity_ = capacity;
     }
 
@@ -894,7 +894,6 @@ private:
             b[kBindingNormalsTexels] = &batch.normals;
             b[kBindingPositionsTexels] = &batch.positions;
             b[kBindingFaceColorTexels] = &batch.faceColor;
-            b[kBindingWorkTexels] = &work_;
             b[kBindingTileListTexels] = &tileList_;
             b[kBindingCountersTexels] = &counters_;
             b[kBindingLightsTexels] = &lights_;

@@ -149,12 +149,11 @@ VKSHADE_CONST(uint, kBindingVertexOutTexels, 27u);  // RGBA32UI over binding 6: 
 VKSHADE_CONST(uint, kBindingNormalsTexels, 28u);    // RGBA32UI over binding 2
 VKSHADE_CONST(uint, kBindingPositionsTexels, 29u);  // RGBA32UI over binding 1
 VKSHADE_CONST(uint, kBindingFaceColorTexels, 30u);  // RGBA32UI over binding 7
-VKSHADE_CONST(uint, kBindingWorkTexels, 31u);       // RG32UI over binding 9: one work item (raster.comp, not read: see there)
-VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: one covered tile
-VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
+VKSHADE_CONST(uint, kBindingTileListTexels, 31u);   // R32UI over binding 15: one covered tile
+VKSHADE_CONST(uint, kBindingCountersTexels, 32u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)
-VKSHADE_CONST(uint, kBindingLightsTexels, 34u);     // RGBA32UI over binding 5: a LightGpu's four vec4s
-VKSHADE_CONST(uint, kBindingCount, 35u);
+VKSHADE_CONST(uint, kBindingLightsTexels, 33u);     // RGBA32UI over binding 5: a LightGpu's four vec4s
+VKSHADE_CONST(uint, kBindingCount, 34u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);

@@ -15,7 +15,7 @@ void main() {
     if (i >= min(counters.workCount, frame.counts.w)) return;
     // The host leaves this pass's texel loads off (constant 11): it reads once
     // per work item, and the views measured no faster here.
-    uvec2 item = workAt(i);
+    uvec2 item = work[i];
     // Two pipelines share the list: with clipping (kClipping), the items of
     // triangles that needed it; without, all others (bindings.h).
     if (((item.y & kClippedItem) != 0u) != kClipping) return;

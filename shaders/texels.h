@@ -22,7 +22,6 @@ layout(set = 0, binding = kBindingVertexOutTexels) uniform usamplerBuffer vertex
 layout(set = 0, binding = kBindingNormalsTexels) uniform usamplerBuffer normalsTexels;
 layout(set = 0, binding = kBindingPositionsTexels) uniform usamplerBuffer positionsTexels;
 layout(set = 0, binding = kBindingFaceColorTexels) uniform usamplerBuffer faceColorTexels;
-layout(set = 0, binding = kBindingWorkTexels) uniform usamplerBuffer workTexels;
 layout(set = 0, binding = kBindingTileListTexels) uniform usamplerBuffer tileListTexels;
 layout(set = 0, binding = kBindingCountersTexels) uniform usamplerBuffer countersTexels;
 layout(set = 0, binding = kBindingLightsTexels) uniform usamplerBuffer lightsTexels;
@@ -73,10 +72,6 @@ vec4 positionAt(uint v) {
 
 vec4 faceColorAt(uint t) {
     return kTexelLoads ? uintBitsToFloat(texel(faceColorTexels, t)) : faceColor[t];
-}
-
-uvec2 workAt(uint i) {
-    return kTexelLoads ? texel(workTexels, i).xy : work[i];
 }
 
 // The covered tiles' list and count (written by tiles.comp before the shade pass).
