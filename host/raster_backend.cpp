@@ -3,7 +3,8 @@
 // programmer would for it. One draw per run of a draw item's triangles, in
 // triangle order: indexed, from vertex buffers (positions, normals), with the
 // item's material in push constants and a pipeline specialized for its
-// shading model and interpolation (draw.h). Flat items are drawn from a
+// shading model and interpolation (draw.h), the lights through a texel view
+// of their storage buffer (lights.h says why). Flat items are drawn from a
 // non-indexed stream that a compute pre-pass (facets.comp) writes with the
 // facet colour at every corner. The target is an offscreen
 // R32G32B32A32_SFLOAT colour and D32_SFLOAT depth attachment; the colour
@@ -34,14 +35,16 @@ using namespace gpu;
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
-// The bindings of config.h. kBindingVertexOut and 8-12 are unused here
+// The bindings of config.h up to the lights' texel view, the only view the
+// draws read (lights.h). The compute pipeline's bindings here are unused
 // (pointed at the triangles); kBindingFaceColor holds the batch's flat stream
 // once a frame needs it (the triangles until then).
-constexpr std::uint32_t kRasterBindings = kBindingFirstTexels; // no texel views (config.h)
+constexpr std::uint32_t kRasterBindings = kBindingLightsTexels + 1;
 constexpr std::array<vk::BindingType, kRasterBindings> kBindingTypes = [] {
     std::array<vk::BindingType, kRasterBindings> t{};
     t[kBindingFrame].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     t[kBindingUniformLights].type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    t[kBindingLightsTexels] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_FORMAT_R32G32B32A32_UINT};
     return t;
 }();
 constexpr std::uint32_t kPushBytes = std::max<std::uint32_t>(sizeof(PassPush), sizeof(DrawPushGpu));
@@ -227,7 +230,8 @@ VkRenderPass createPeelRenderPass(const vk::Context& ctx, bool clearAccum) {
     return createRenderPass(ctx, attachments, deps);
 }
 
-// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5, 6 and 7) and its cull mode.
+// What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5, 6
+// and 7, lights.h's 10; lights.h's 11 is always on) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
@@ -269,11 +273,15 @@ bool pulledDraw(const DrawKey& key) {
 // (1 - a) src.a). Viewport and scissor are dynamic, so one pipeline serves every image size.
 VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, VkRenderPass pass,
                               VkShaderModule vert, VkShaderModule frag, const DrawKey& key) {
-    const std::uint32_t constants[7] = {key.model,    key.interpolation, key.storageLights, key.lighting,
-                                        key.wireframe, key.layerPass,     key.lightCount};
-    const VkSpecializationMapEntry entries[7] = {{0, 0, 4},  {1, 4, 4},  {4, 8, 4}, {5, 12, 4},
-                                                 {6, 16, 4}, {7, 20, 4}, {10, 24, 4}};
-    VkSpecializationInfo spec = {7, entries, sizeof constants, constants};
+    // Constant 11: the lights through their texel view, not the uniform
+    // array (lights.h's texelLightAt: no re-specialization at every bind on
+    // lavapipe). The view covers at least the 65536 texels Vulkan guarantees,
+    // more than the kMaxUniformLights lights that are ever read through it.
+    const std::uint32_t constants[8] = {key.model,     key.interpolation, key.storageLights, key.lighting,
+                                        key.wireframe, key.layerPass,     key.lightCount,    VK_TRUE};
+    const VkSpecializationMapEntry entries[8] = {{0, 0, 4},  {1, 4, 4},  {4, 8, 4},   {5, 12, 4},
+                                                 {6, 16, 4}, {7, 20, 4}, {10, 24, 4}, {11, 28, 4}};
+    VkSpecializationInfo spec = {8, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -423,7 +431,6 @@ class RasterBackend final : public BackendImpl {
             vk::createTimer(timer_, ctx, 8);
             vk::createBuffer(frame_, ctx, sizeof(FrameGpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                              vk::MemoryUse::Device);
-            createUniformLights(uniformLights_, ctx);
         } catch (...) {
             destroy();
             throw;
@@ -474,7 +481,7 @@ class RasterBackend final : public BackendImpl {
         FrameGpu frame = makeFrameGpu(f, vertices, geometry_.triangleCount);
         vk::uploadBuffer(ctx_, pool_, geometry_.items, items.data(), items.size() * sizeof(ItemGpu));
         vk::uploadBuffer(ctx_, pool_, frame_, &frame, sizeof frame);
-        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + uniformLightBytes_ + sizeof frame;
+        stats.uploadedBytes = items.size() * sizeof(ItemGpu) + lightBytes_ + sizeof frame;
         if (descriptorsDirty_) writeDescriptors();
         prepareDrawPipelines(f);
 
@@ -490,7 +497,7 @@ class RasterBackend final : public BackendImpl {
         stats.setupRanges = 0;
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = color_.bytes + depth_.bytes + pixels_.size + geometry_.intermediateBytes +
-                                  frame_.size + lights_.size + uniformLights_.size;
+                                  frame_.size + lights_.size;
         for (const vk::Buffer& s : flat_) stats.intermediateBytes += s.size;
         stats.intermediateBytes += fastPhong_.buffer.size + accum_.bytes + accumCopy_.size + layerKeys_.size +
                                    prevKeys_.size;
@@ -806,12 +813,11 @@ class RasterBackend final : public BackendImpl {
         descriptorsDirty_ = true;
     }
 
-    // Lights: all of them in the storage buffer (the facet pass, and the
-    // pipelines for more than kMaxUniformLights), the first kMaxUniformLights
-    // in the uniform array (the draws' usual source).
+    // Lights: the storage buffer, which the facet pass and the draws for
+    // more than kMaxUniformLights lights read as such and the other draws
+    // through its texel view. No uniform array: no draw reads it.
     void setLights(const FrameParams& f) {
         if (uploadLights(ctx_, pool_, lights_, f, lightBytes_)) descriptorsDirty_ = true;
-        uniformLightBytes_ = uploadUniformLights(ctx_, pool_, uniformLights_, f);
     }
 
     void writeDescriptors() {
@@ -825,8 +831,9 @@ class RasterBackend final : public BackendImpl {
             b[kBindingTriangles] = &batch.triangles;
             b[kBindingItems] = &geometry_.items;
             b[kBindingLights] = &lights_;
+            b[kBindingLightsTexels] = &lights_;
             b[kBindingFaceColor] = flat_[s].buffer ? &flat_[s] : &batch.triangles;
-            b[kBindingUniformLights] = &uniformLights_;
+            b[kBindingUniformLights] = &frame_; // unread (constant 11): a placeholder uniform buffer
             b[kBindingFastPhong] = &fastPhong_.buffer;
             if (peelFramebuffer_) { // transparency's buffers; the composite writes pixels_
                 b[kBindingAccum] = &accumCopy_;
@@ -843,7 +850,7 @@ class RasterBackend final : public BackendImpl {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         destroyFrame();
         destroyFlatStreams();
-        for (vk::Buffer* b : {&frame_, &lights_, &uniformLights_})
+        for (vk::Buffer* b : {&frame_, &lights_})
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
@@ -891,10 +898,10 @@ class RasterBackend final : public BackendImpl {
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<vk::Buffer> flat_; // per batch: the flat stream (draw.h), once a frame has flat items
-    vk::Buffer frame_, lights_, uniformLights_;
+    vk::Buffer frame_, lights_;
     vk::Buffer pixels_; // the colour image copied out: width * height vec4, row 0 first
     std::uint32_t width_ = 0, height_ = 0;
-    std::size_t lightBytes_ = 0, uniformLightBytes_ = 0;
+    std::size_t lightBytes_ = 0;
     bool descriptorsDirty_ = true;
 };
 

@@ -137,22 +137,22 @@ VKSHADE_CONST(uint, kBindingPeelArgs, 22u);        // VkDispatchIndirectCommand 
 // homogeneous interpolation (a corner at or behind the eye, or no scanline
 // crossing) to a pass of their own: uint per pixel of the band, its index.
 VKSHADE_CONST(uint, kBindingHomogeneous, 23u);
-// Uniform texel buffer views of buffers above, read by the compute pipeline's
-// passes where their specialization constant 11 says so (texels.h): on
-// lavapipe a texel fetch is one vector gather, a storage-buffer load a loop
-// over the lanes. The raster backend's layout stops before them.
-VKSHADE_CONST(uint, kBindingFirstTexels, 24u);
-VKSHADE_CONST(uint, kBindingVisibilityTexels, 24u); // RG32UI over binding 8: one key
-VKSHADE_CONST(uint, kBindingTrianglesTexels, 25u);  // RGBA32UI over binding 3: one triangle
-VKSHADE_CONST(uint, kBindingItemsTexels, 26u);      // RGBA32UI over binding 4: an item's four vec4s
-VKSHADE_CONST(uint, kBindingVertexOutTexels, 27u);  // RGBA32UI over binding 6: a VertexOut's three
-VKSHADE_CONST(uint, kBindingNormalsTexels, 28u);    // RGBA32UI over binding 2
-VKSHADE_CONST(uint, kBindingPositionsTexels, 29u);  // RGBA32UI over binding 1
-VKSHADE_CONST(uint, kBindingFaceColorTexels, 30u);  // RGBA32UI over binding 7
-VKSHADE_CONST(uint, kBindingTileListTexels, 31u);   // R32UI over binding 15: one covered tile
-VKSHADE_CONST(uint, kBindingCountersTexels, 32u);   // R32UI over binding 10: Counters' words
+// Uniform texel buffer views of buffers above, read where a pass's
+// specialization constant 11 says so (texels.h, lights.h): on lavapipe a
+// texel fetch is one vector gather, a storage-buffer load a loop over the
+// lanes. The lights' view comes first: the raster backend's draws read their
+// lights through it, and its layout stops after it.
+VKSHADE_CONST(uint, kBindingLightsTexels, 24u);     // RGBA32UI over binding 5: a LightGpu's four vec4s
+VKSHADE_CONST(uint, kBindingVisibilityTexels, 25u); // RG32UI over binding 8: one key
+VKSHADE_CONST(uint, kBindingTrianglesTexels, 26u);  // RGBA32UI over binding 3: one triangle
+VKSHADE_CONST(uint, kBindingItemsTexels, 27u);      // RGBA32UI over binding 4: an item's four vec4s
+VKSHADE_CONST(uint, kBindingVertexOutTexels, 28u);  // RGBA32UI over binding 6: a VertexOut's three
+VKSHADE_CONST(uint, kBindingNormalsTexels, 29u);    // RGBA32UI over binding 2
+VKSHADE_CONST(uint, kBindingPositionsTexels, 30u);  // RGBA32UI over binding 1
+VKSHADE_CONST(uint, kBindingFaceColorTexels, 31u);  // RGBA32UI over binding 7
+VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: one covered tile
+VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)
-VKSHADE_CONST(uint, kBindingLightsTexels, 33u);     // RGBA32UI over binding 5: a LightGpu's four vec4s
 VKSHADE_CONST(uint, kBindingCount, 34u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
@@ -164,8 +164,9 @@ VKSHADE_CONST(uint, kOpaqueTriangles, 1u);
 VKSHADE_CONST(uint, kPeelTriangles, 2u);
 // Peel pass flag: the first layer (there is no previous one to peel past).
 VKSHADE_CONST(uint, kFirstLayer, 2u);
-// The raster backend's set has the same numbering; it leaves 6, 8-12, 14 and
-// 15 unused (bound to a placeholder) and its binding 7 holds the flat stream (draw.h).
+// The raster backend's set has the same numbering up to kBindingLightsTexels;
+// it leaves 6, 8-10, 12, 14, 15 and 20-23 unused (bound to a placeholder), its
+// binding 7 holds the flat stream (draw.h) and 11 the composite's output.
 
 // The shade pass's modes (specialization constant 6): every pixel of the
 // band (the reference), or the covered pixels of the covered tiles, the band

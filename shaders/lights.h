@@ -35,7 +35,37 @@ LightGpu lightAt(uint i) {
     }
     return l;
 }
-#define VKSHADE_LIGHT(i) lightAt(i)
+
+// Specialization constant 11: read through the uniform texel buffer views
+// (config.h's kBinding*Texels) rather than the storage or uniform buffers
+// they view; here the lights, in texels.h the compute pipeline's hot reads.
+layout(constant_id = 11) const bool kTexelLoads = false;
+layout(set = 0, binding = kBindingLightsTexels) uniform usamplerBuffer lightsTexels;
+
+// Texel k of a view (a buffer element of 16 or 8 bytes), as 32-bit words.
+uvec4 texel(usamplerBuffer view, uint k) {
+    return texelFetch(view, int(k));
+}
+
+// Light i through the texel view of the storage buffer's lights rather than
+// the uniform array: lavapipe 22.3 inlines the uniform values at constant
+// offsets that a shader's branches test (a light's w, its attenuation terms;
+// the light loop unrolled by constant 10 below reads them at such offsets)
+// and, when that shrinks the shader enough, specializes the pipeline again at
+// every bind: a compile, or with Mesa's disk cache a hit that cost the
+// compute pipeline's Gouraud vertex pass about 2 ms a frame, its Phong shade
+// pass more, and the raster backend's lit draws as much. A texel fetch is no
+// uniform load, and at a constant index still one gather.
+LightGpu texelLightAt(uint i) {
+    if (!kTexelLoads || kStorageLights) return lightAt(i);
+    LightGpu l;
+    l.position = uintBitsToFloat(texel(lightsTexels, 4u * i));
+    l.intensity = uintBitsToFloat(texel(lightsTexels, 4u * i + 1u));
+    l.attenuation = uintBitsToFloat(texel(lightsTexels, 4u * i + 2u));
+    l.spot = uintBitsToFloat(texel(lightsTexels, 4u * i + 3u));
+    return l;
+}
+#define VKSHADE_LIGHT(i) texelLightAt(i)
 
 // Specialization constant 10: 0, or the frame's light count (1 to
 // kMaxUnrolledLights, with the uniform array). A loop of constant count is

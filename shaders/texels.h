@@ -11,9 +11,7 @@
 #ifndef VKSHADE_TEXELS_H
 #define VKSHADE_TEXELS_H
 
-#include "bindings.h"
-
-layout(constant_id = 11) const bool kTexelLoads = false;
+#include "bindings.h" // lights.h: constant 11 (kTexelLoads) and texel()
 
 layout(set = 0, binding = kBindingVisibilityTexels) uniform usamplerBuffer visibilityTexels;
 layout(set = 0, binding = kBindingTrianglesTexels) uniform usamplerBuffer trianglesTexels;
@@ -24,12 +22,6 @@ layout(set = 0, binding = kBindingPositionsTexels) uniform usamplerBuffer positi
 layout(set = 0, binding = kBindingFaceColorTexels) uniform usamplerBuffer faceColorTexels;
 layout(set = 0, binding = kBindingTileListTexels) uniform usamplerBuffer tileListTexels;
 layout(set = 0, binding = kBindingCountersTexels) uniform usamplerBuffer countersTexels;
-layout(set = 0, binding = kBindingLightsTexels) uniform usamplerBuffer lightsTexels;
-
-// Texel k of a view (a buffer element of 16 or 8 bytes), as 32-bit words.
-uvec4 texel(usamplerBuffer view, uint k) {
-    return texelFetch(view, int(k));
-}
 
 uint64_t keyAt(uint pixel) {
     return kTexelLoads ? pack64(texel(visibilityTexels, pixel).xy) : visibility[pixel];
@@ -83,24 +75,5 @@ uint tileCount() {
     return kTexelLoads ? texel(countersTexels, kTileCountWord).x : counters.tileCount;
 }
 
-// Light i of the passes specialized to the light count (lights.h). Through
-// the texel view of the storage buffer's lights rather than the uniform
-// array: lavapipe 22.3 inlines the uniform values at constant offsets that a
-// shader's branches test (a light's w, its attenuation terms) and, when that
-// shrinks the shader enough, specializes the pipeline again at every bind:
-// a compile, or with Mesa's disk cache a hit that cost the Gouraud vertex
-// pass about 2 ms a frame and Phong's shade pass more. A texel fetch is no
-// uniform load, and at a constant index still one gather.
-LightGpu texelLightAt(uint i) {
-    if (!kTexelLoads || kStorageLights) return lightAt(i);
-    LightGpu l;
-    l.position = uintBitsToFloat(texel(lightsTexels, 4u * i));
-    l.intensity = uintBitsToFloat(texel(lightsTexels, 4u * i + 1u));
-    l.attenuation = uintBitsToFloat(texel(lightsTexels, 4u * i + 2u));
-    l.spot = uintBitsToFloat(texel(lightsTexels, 4u * i + 3u));
-    return l;
-}
-#undef VKSHADE_LIGHT
-#define VKSHADE_LIGHT(i) texelLightAt(i)
 
 #endif
