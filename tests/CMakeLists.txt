@@ -94,3 +94,14 @@ vkshade_gpu_test(test_pictures test_pictures.cpp)
 target_link_libraries(test_pictures PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
 add_dependencies(test_pictures vkshade_cli)
 target_compile_definitions(test_pictures PRIVATE VKSHADE_CLI_DEFAULT="$<TARGET_FILE:vkshade_cli>")
+
+# cmake/test.sh runs one test program per core. A fresh build tree has no
+# timings yet, so ctest would start these last, by number; their COST (about
+# their seconds in the debug build on a 2-core machine) starts the longest first.
+foreach(test_cost IN ITEMS test_faults:480 test_fast_paths:150 test_split:145 test_cli_meshes:110
+                           test_render:96 test_cli:91 test_robust:85 test_transparency:80)
+  string(REPLACE ":" ";" test_cost "${test_cost}")
+  list(GET test_cost 0 name)
+  list(GET test_cost 1 cost)
+  set_tests_properties(${name} PROPERTIES COST ${cost})
+endforeach()
