@@ -110,14 +110,18 @@ public:
             // texels.h left off): they read once per work item, and texel
             // views measured no faster (full-screen raster pass at 1920x1080
             // 10.7 ms either way, at 3840x2160 49.3).
-            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which) {
-                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which};
+            // The fast path's opaque ones take a tile's only work item without
+            // atomics (raster.comp's constant 12); the reference ones do not.
+            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which, std::uint32_t exclusive) {
+                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, 0, exclusive};
                 vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
             };
-            makeRaster(raster_, 0, kEveryTriangle);
-            makeRaster(rasterClipped_, 1, kEveryTriangle);
-            makeRaster(rasterPeel_, 0, kPeelTriangles);
-            makeRaster(rasterPeelClipped_, 1, kPeelTriangles);
+            makeRaster(raster_, 0, kEveryTriangle, 0);
+            makeRaster(rasterClipped_, 1, kEveryTriangle, 0);
+            makeRaster(rasterExclusive_, 0, kEveryTriangle, 1);
+            makeRaster(rasterExclusiveClipped_, 1, kEveryTriangle, 1);
+            makeRaster(rasterPeel_, 0, kPeelTriangles, 0);
+            makeRaster(rasterPeelClipped_, 1, kPeelTriangles, 0);
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
             vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
@@ -222,7 +226,7 @@ public:
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
-                                  uniformLights_.size + image_.size + tileFlags_.size + tileList_.size +
+                                  uniformLights_.size + image_.size + tileFlags_.size + tileItems_.size + tileList_.size +
                                   homogeneousList_.size +
                                   fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size +
                                   transparentList_.size + peelState_.size + peelArgs_.size;
@@ -527,6 +531,7 @@ private:
         vkCmdFillBuffer(cmd, visibility_.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
         vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0u);
         vkCmdFillBuffer(cmd, tileFlags_.buffer, 0, VK_WHOLE_SIZE, 0u);
+        vkCmdFillBuffer(cmd, tileItems_.buffer, 0, VK_WHOLE_SIZE, 0u);
         if (transparency) vkCmdFillBuffer(cmd, peelState_.buffer, 0, VK_WHOLE_SIZE, 0u); // the ranges' lists, empty
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
@@ -555,7 +560,10 @@ private:
             }
 
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
-                rasterizeRange(cmd, {spans ? &passes.setupSpans : &passes.setup, &passes.clip, &raster_, &rasterClipped_},
+                rasterizeRange(cmd,
+                               {spans ? &passes.setupSpans : &passes.setup, &passes.clip,
+                                shadeByTiles() ? &rasterExclusive_ : &raster_,
+                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -676,6 +684,7 @@ private:
         vk::destroyBuffer(color_, ctx_);
         vk::destroyBuffer(image_, ctx_);
         vk::destroyBuffer(tileFlags_, ctx_);
+        vk::destroyBuffer(tileItems_, ctx_);
         vk::destroyBuffer(tileList_, ctx_);
         vk::destroyBuffer(homogeneousList_, ctx_);
         for (vk::Buffer* b : {&accum_, &layerKeys_, &prevKeys_}) vk::destroyBuffer(*b, ctx_); // made again when needed
@@ -689,6 +698,9 @@ private:
         const std::size_t tiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize);
         vk::createBuffer(tileFlags_, ctx_, tiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         vk::createBuffer(tileList_, ctx_, tiles * 4, kTexelReadUsage, vk::MemoryUse::Device);
+        // Image-aligned rows of tiles: a band that starts inside a tile reaches one row more.
+        const std::size_t itemTiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize + 1);
+        vk::createBuffer(tileItems_, ctx_, itemTiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
         bandRows_ = std::uint32_t(rows);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
@@ -877,6 +889,7 @@ private:
             b[kBindingClipList] = &clipList_;
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
+            b[kBindingTileItems] = &tileItems_;
             b[kBindingTileList] = &tileList_;
             b[kBindingHomogeneous] = &homogeneousList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
@@ -906,7 +919,7 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_, &tileFlags_, &tileList_, &homogeneousList_, &accum_,
+                              &color_, &clipList_, &image_, &tileFlags_, &tileItems_, &tileList_, &homogeneousList_, &accum_,
                               &layerKeys_, &prevKeys_,
                               &transparentList_, &peelState_, &peelArgs_})
             vk::destroyBuffer(*b, ctx_);
@@ -919,7 +932,7 @@ private:
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :
-             {&args_, &raster_, &rasterClipped_, &rasterPeel_, &rasterPeelClipped_, &tiles_, &composite_,
+             {&args_, &raster_, &rasterClipped_, &rasterExclusive_, &rasterExclusiveClipped_, &rasterPeel_, &rasterPeelClipped_, &tiles_, &composite_,
               &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
@@ -933,7 +946,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     vk::PipelineLayout layout_;
     glm::vec4 backgroundColor_{0.0f}; // this frame's
-    vk::Program args_, raster_, rasterClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
+    vk::Program args_, raster_, rasterClipped_, rasterExclusive_, rasterExclusiveClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count and texel loads (passesFor).
@@ -945,6 +958,7 @@ private:
     vk::Buffer clipList_;      // uint per triangle of the longest setup range
     vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
     vk::Buffer tileFlags_, tileList_; // uint per 16x16 tile of a band: covered, and the covered tiles' list
+    vk::Buffer tileItems_;            // uint per image-aligned tile reaching into a band: its work items
     vk::Buffer accum_, layerKeys_, prevKeys_; // transparency, per pixel of a band (once a frame has it)
     // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
     vk::Buffer transparentList_, peelState_, peelArgs_;

@@ -44,6 +44,7 @@ layout(set = 0, binding = kBindingPeel, std430) buffer PeelState {
 } peelState;
 layout(set = 0, binding = kBindingPeelArgs, std430) buffer PeelArgs { uvec4 peelArgs[]; };
 layout(set = 0, binding = kBindingHomogeneous, std430) buffer HomogeneousList { uint homogeneousList[]; };
+layout(set = 0, binding = kBindingTileItems, std430) buffer TileItems { uint tileItems[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {
@@ -94,6 +95,12 @@ uint itemModel(ItemGpu m) {
 // other models' loops present, 6.4 ms without).
 bool frameMayUse(uint model) {
     return kFrameModel == kFrameModelAny || kFrameModel == model;
+}
+
+// The index in tileItems of the tile at image-aligned tile coordinates `tile`
+// (a work item's), which reaches into the band (push.bandFirst).
+uint tileItemIndex(uvec2 tile) {
+    return (tile.y - push.bandFirst / kTileSize) * frame.size.z + tile.x;
 }
 
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).

@@ -153,7 +153,12 @@ VKSHADE_CONST(uint, kBindingFaceColorTexels, 31u);  // RGBA32UI over binding 7
 VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: one covered tile
 VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)
-VKSHADE_CONST(uint, kBindingCount, 34u);
+// Per 16x16 tile of the image that reaches into the band (image-aligned
+// rows of tiles, from the one holding the band's first row): the work items
+// the setup and clip passes appended for it this band. The fast path's
+// raster pass takes an item that is its tile's only one without atomics.
+VKSHADE_CONST(uint, kBindingTileItems, 34u);
+VKSHADE_CONST(uint, kBindingCount, 35u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);

@@ -10,6 +10,16 @@
 
 layout(local_size_x_id = 0) in;
 
+// Specialization constant 12, in the fast path's opaque raster passes: a
+// work item that is its tile's only one this band (tileItems; the setup and
+// clip passes count them) owns the tile's pixels in this dispatch, the
+// setup pass's in-place triangles and the earlier ranges having finished
+// before it, so it takes each pixel's minimum with a plain read and write
+// (raster.h's rasterizeRect). On lavapipe an atomic is a loop over the
+// lanes, each a compare-and-swap loop: the full-screen triangle's raster
+// pass at 1920x1080 took 12.8 ms with atomics, 6.7 with plain stores.
+layout(constant_id = 12) const bool kExclusiveTiles = false;
+
 void main() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
@@ -22,7 +32,11 @@ void main() {
     uvec4 tri = triangleAt(item.x);
     Setup s;
     if (!setupTriangle(tri, s)) return;
-    ivec2 tile = ivec2(item.y & 0xffffu, (item.y & ~kClippedItem) >> 16) * int(kTileSize);
-    ivec4 rect = ivec4(max(s.bounds.xy, tile), min(s.bounds.zw, tile + int(kTileSize) - 1));
-    rasterizeRect(s, push.base + item.x, rect);
+    uvec2 tile = uvec2(item.y & 0xffffu, (item.y & ~kClippedItem) >> 16);
+    ivec2 corner = ivec2(tile * kTileSize);
+    ivec4 rect = ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1));
+    bool exclusive = kExclusiveTiles && kTriangles != kPeelTriangles && tileItems[tileItemIndex(tile)] == 1u;
+    // Each walk in a loop of its own, which lavapipe skips when no lane takes it.
+    for (uint once = exclusive ? 1u : 0u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, true);
+    for (uint once = exclusive ? 0u : 1u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, false);
 }

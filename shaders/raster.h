@@ -260,7 +260,10 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // list as the opaque pass: one invocation cannot walk a large triangle, since
 // lavapipe 22.3 stops an invocation's loops after about 65K iterations in all
 // (measured: a transparent square cut off after ~30K pixels).
-void rasterizeRect(Setup s, uint tri, ivec4 rect) {
+// exclusive (a constant at each call): no other invocation of this dispatch
+// writes these pixels (raster.comp's kExclusiveTiles), so a plain read and
+// write take the minimum.
+void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive) {
     const bool peel = kTriangles == kPeelTriangles;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
@@ -317,7 +320,12 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect) {
             // triangles, 11.3 -> 10.2 for the teapot, 5.3 -> 4.7 for the
             // default scene; raster pass 11.2 -> 9.8 for the full-screen
             // triangle, 19.6 -> 17.0 for the teapot at 3840x2160).
-            atomicMin(visibility[index], (uint64_t(bits) << 32) | uint64_t(tri));
+            uint64_t key = (uint64_t(bits) << 32) | uint64_t(tri);
+            if (exclusive) {
+                if (key < visibility[index]) visibility[index] = key;
+            } else {
+                atomicMin(visibility[index], key);
+            }
             lo = min(lo, ivec2(x, y));
             hi = max(hi, ivec2(x, y));
         }

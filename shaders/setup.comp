@@ -37,7 +37,7 @@ void setupOne(uint t) {
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
     if (extent.x * extent.y <= kSmallTrianglePixels) {
-        rasterizeRect(s, push.base + t, s.bounds);
+        rasterizeRect(s, push.base + t, s.bounds, false);
         return;
     }
     // The tiles of the bounds that the triangle reaches (about half of a
@@ -52,6 +52,10 @@ void setupOne(uint t) {
         ivec2 corner = ivec2(tile * kTileSize);
         if (!rectMayCover(s, ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1)))) continue;
         uint slot = atomicAdd(counters.workCount, 1u);
+        // Counted beyond the capacity too: only an item that is its tile's
+        // only one may skip the atomics (raster.comp), and a frame that
+        // overflows is rendered again after the refit anyway.
+        if (kTriangles != kPeelTriangles) atomicAdd(tileItems[tileItemIndex(tile)], 1u);
         if (slot < capacity) work[slot] = uvec2(t, tile.x | (tile.y << 16) | (kClipping ? kClippedItem : 0u));
     }
 }

@@ -168,6 +168,57 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// The fast path's raster pass takes a work item that is its tile's only one
+// with a plain read and write instead of an atomic (raster.comp's
+// kExclusiveTiles): the reference bits, which use atomics throughout, with
+// that item in front of and behind what the setup pass drew in place (a
+// sphere of small triangles) and an earlier range's triangles (a later
+// batch), beside tiles that two items share (a big triangle over the
+// backdrop, the backdrop's diagonal), a triangle the near plane cuts (the
+// clip pass's items), and bands that start inside a row of tiles.
+TEST(FastPaths, ExclusiveTilesGiveTheReferenceBits) {
+    MeshPart big;
+    big.positions = {{-5.0f, -4.0f, -1.5f}, {5.0f, -4.0f, -1.5f}, {5.0f, 4.0f, -1.5f}, {-5.0f, 4.0f, -1.5f},
+                     {-1.6f, -1.0f, -0.5f}, {1.4f, -1.2f, -0.4f}, {-0.2f, 1.3f, 0.6f}, // in front of the backdrop
+                     {-1.2f, -0.2f, -1.0f}, {-0.4f, 0.9f, 5.0f}, {0.9f, 0.7f, -2.0f}}; // the eye is at z = 3
+    big.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+    struct Split {
+        std::size_t batchTriangles, bandRows;
+    };
+    for (Split split : {Split{0, 0}, Split{300, 40}}) {
+        RendererOptions o;
+        o.validation = true;
+        o.maxBatchTriangles = split.batchTriangles;
+        o.maxBandRows = split.bandRows;
+        Renderer fast(o);
+        o.specializeModels = false;
+        Renderer reference(o);
+        for (Shading model : {Shading::Triangles, Shading::Depth, Shading::Gouraud}) {
+            SCOPED_TRACE(std::string(toString(model)) + (split.bandRows ? " in batches and bands" : ""));
+            Scene s = basicScene(200, 150, {0.0f, 0.0f, 3.0f});
+            addObject(s, model);
+            addObject(s, model, {0.2f, 0.5f, 0.7f});
+            s.objects[1].transform.translate = {0.6f, 0.3f, -0.8f}; // through the big triangle, before the backdrop
+            s.objects[1].transform.scale = glm::vec3(0.6f);
+            const Geometry g =
+                buildGeometry(s, std::vector<Mesh>{meshOf(big), meshOf(makeSphereWithTriangles(1200))});
+            const FrameParams frame = frameFromScene(s, g);
+            reference.upload(g);
+            fast.upload(g);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            EXPECT_EQ(countNonBackground(image, s.background), image.pixels.size()) << "the backdrop fills the image";
+            EXPECT_GT(fast.stats().workItems, 100u) << "not a valuable test: few large triangles";
+            if (split.bandRows) {
+                EXPECT_GT(fast.stats().batches, 1u);
+                EXPECT_GT(fast.stats().bands, 3u);
+            }
+        }
+        for (Renderer* r : {&reference, &fast})
+            for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    }
+}
+
 // The passes read their inputs through texel views of the storage buffers
 // (texels.h) where every view covers its buffer: the bits of the same passes
 // reading the storage buffers, in every model, with objects cut by the near
