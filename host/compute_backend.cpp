@@ -185,7 +185,8 @@ public:
             if (descriptorsDirty_) writeDescriptors();
             // After the descriptors: whether the passes may read texel views depends on them.
             const ModelPasses& passes =
-                passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent);
+                passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent,
+                          frameInterpolation(f));
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
                              std::uint32_t(1 + bands * (4 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
@@ -280,6 +281,13 @@ private:
     // (maxTexelBufferElements); the reference passes read the storage buffers.
     bool texelLoads() const { return split_.specializeModels && split_.texelLoads && texelViewsWhole_; }
 
+    // The shade passes' interpolation mode (shade.comp's constant 12): the
+    // frame's in the fast path, either (read from the frame) in the reference.
+    std::uint32_t frameInterpolation(const FrameParams& f) const {
+        if (!split_.specializeModels) return 2; // shade.comp's kEitherInterpolation
+        return f.interpolation == Interpolation::Perspective ? kInterpolationPerspective : kInterpolationScreen;
+    }
+
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
         return split_.specializeModels ? lightingFeatures(f) : kLightingAll;
@@ -308,9 +316,9 @@ private:
     // With transparency the setup and clip passes leave the transparent
     // triangles to the peel passes (constant 8 of bindings.h).
     const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, std::uint32_t lightCount, bool wireframe,
-                                 bool transparency) {
+                                 bool transparency, std::uint32_t interpolation) {
         const std::uint32_t t = texelLoads() ? 1u : 0u;
-        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t}];
+        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
@@ -335,7 +343,8 @@ private:
                                            kEveryTriangle,
                                            0,
                                            n,
-                                           t};
+                                           t,
+                                           interpolation};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -346,7 +355,7 @@ private:
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
-                                           kEveryTriangle, 0, n, t};
+                                           kEveryTriangle, 0, n, t, interpolation};
         if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
@@ -354,12 +363,12 @@ private:
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
         const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
-                                                 kEveryTriangle, 0, n, t};
+                                                 kEveryTriangle, 0, n, t, interpolation};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
-                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n, t};
+                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n, t, interpolation};
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
@@ -950,7 +959,7 @@ private:
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count and texel loads (passesFor).
-    std::map<std::array<std::uint32_t, 5>, ModelPasses> passes_;
+    std::map<std::array<std::uint32_t, 6>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order

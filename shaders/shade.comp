@@ -20,6 +20,16 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 6) const uint kShadeMode = kShadeEveryPixel;
 // Specialization constant 7: the wireframe overlay (debug.h) over every model.
 layout(constant_id = 7) const bool kWireframe = false;
+// Specialization constant 12: the frame's interpolation mode (kInterpolation*)
+// in the fast path, or kEitherInterpolation, read from the frame (the
+// reference). lavapipe runs both sides of a branch: in a pass that reads
+// the mode, screen interpolation pays for perspective's divisions too.
+const uint kEitherInterpolation = 2u;
+layout(constant_id = 12) const uint kShadeInterpolation = kEitherInterpolation;
+bool perspectiveMode() {
+    return kShadeInterpolation == kEitherInterpolation ? frame.options.x == kInterpolationPerspective
+                                                       : kShadeInterpolation == kInterpolationPerspective;
+}
 
 // The covered-tile pass has no homogeneous interpolation code (lavapipe
 // would pay for it at every pixel: Gouraud's shade pass at 1920x1080 took
@@ -159,7 +169,7 @@ struct RowCrossings {
 
 RowCrossings rowCrossings(TriangleData d, float ys) {
     RowCrossings r;
-    bool perspective = frame.options.x == kInterpolationPerspective;
+    bool perspective = perspectiveMode();
     r.x4 = 3.0e38;
     r.x5 = -3.0e38;
     r.v4 = d.A0;
@@ -177,7 +187,7 @@ RowCrossings rowCrossings(TriangleData d, float ys) {
 
 // The second half: Ip at the pixel of that row.
 Varying pixelValue(TriangleData d, RowCrossings c, ivec2 pixel, out bool homogeneous) {
-    bool perspective = frame.options.x == kInterpolationPerspective;
+    bool perspective = perspectiveMode();
     float xp = float(pixel.x) + 0.5;
     Varying r = scanlineInterpolate(c.v4, c.x4, c.v5, c.x5, xp);
     if (perspective) {
