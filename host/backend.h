@@ -116,6 +116,17 @@ inline std::uint32_t unrolledLightCount(const FrameParams& f) {
     return f.lights.size() <= gpu::kMaxUnrolledLights ? std::uint32_t(f.lights.size()) : 0u;
 }
 
+// lights.h's constant 13 for the frame: with its lights unrolled, bit i set
+// where light i is a point or spot light (a directional one's evaluation
+// then has no point-light code); otherwise every bit (read from the light).
+inline std::uint32_t positionalLights(const FrameParams& f) {
+    if (unrolledLightCount(f) == 0) return 0xffffffffu;
+    std::uint32_t bits = 0;
+    for (std::size_t i = 0; i < f.lights.size(); ++i)
+        if (f.lights[i].type != Light::Type::Directional) bits |= 1u << i;
+    return bits;
+}
+
 // Fast Phong's triangle pass (fastphong.comp) and its buffer (binding
 // kBindingFastPhong: FastPhongCounts, then one bit per triangle of the
 // geometry), the same in both backends; run when a frame has phong-fast items.

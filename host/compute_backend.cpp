@@ -186,7 +186,7 @@ public:
             // After the descriptors: whether the passes may read texel views depends on them.
             const ModelPasses& passes =
                 passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent,
-                          frameInterpolation(f));
+                          frameInterpolation(f), framePositionalLights(f));
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
                              std::uint32_t(1 + bands * (4 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
@@ -288,6 +288,12 @@ private:
         return f.interpolation == Interpolation::Perspective ? kInterpolationPerspective : kInterpolationScreen;
     }
 
+    // lights.h's constant 13: which lights of the unrolled loop are point or
+    // spot lights, in the fast path; all bits (read from the light) otherwise.
+    std::uint32_t framePositionalLights(const FrameParams& f) const {
+        return split_.specializeModels ? positionalLights(f) : 0xffffffffu;
+    }
+
     // The lighting features the frame uses, or all of them (the reference).
     std::uint32_t frameLighting(const FrameParams& f) const {
         return split_.specializeModels ? lightingFeatures(f) : kLightingAll;
@@ -316,16 +322,17 @@ private:
     // With transparency the setup and clip passes leave the transparent
     // triangles to the peel passes (constant 8 of bindings.h).
     const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, std::uint32_t lightCount, bool wireframe,
-                                 bool transparency, std::uint32_t interpolation) {
+                                 bool transparency, std::uint32_t interpolation, std::uint32_t positional) {
         const std::uint32_t t = texelLoads() ? 1u : 0u;
-        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation}];
+        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation, positional}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
         // shade.comp's, unused here).
-        const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n, t};
-        const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t}; // the setup pass proper
-        const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n, t};
+        // 13: the unrolled lights that are point or spot lights (lights.h).
+        const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n, t, 0, positional};
+        const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 0, positional}; // the setup pass proper
+        const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n, t, 0, positional};
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         if (transparency && !p.peelSetup.pipeline)
@@ -344,7 +351,8 @@ private:
                                            0,
                                            n,
                                            t,
-                                           interpolation};
+                                           interpolation,
+                                           positional};
         if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
             vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
@@ -355,7 +363,7 @@ private:
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
-                                           kEveryTriangle, 0, n, t, interpolation};
+                                           kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
@@ -363,12 +371,12 @@ private:
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
         const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
-                                                 kEveryTriangle, 0, n, t, interpolation};
+                                                 kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
             vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
-                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n, t, interpolation};
+                                           wireframe ? 1u : 0u, kEveryTriangle, 0, n, t, interpolation, positional};
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
@@ -959,7 +967,7 @@ private:
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count and texel loads (passesFor).
-    std::map<std::array<std::uint32_t, 6>, ModelPasses> passes_;
+    std::map<std::array<std::uint32_t, 7>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order

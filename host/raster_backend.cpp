@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <unordered_map>
 
 #include "backend.h"
 #include "check.h"
@@ -231,7 +232,7 @@ VkRenderPass createPeelRenderPass(const vk::Context& ctx, bool clearAccum) {
 }
 
 // What a draw pipeline is specialized for (draw.h's constants 0, 1, 4, 5, 6
-// and 7, lights.h's 10; lights.h's 11 is always on) and its cull mode.
+// and 7, lights.h's 10 and 13; lights.h's 11 is always on) and its cull mode.
 struct DrawKey {
     std::uint32_t model = kShadingConstant;
     std::uint32_t interpolation = kInterpolationScreen;
@@ -241,17 +242,21 @@ struct DrawKey {
     std::uint32_t layerPass = 0; // draw.h's kOpaqueDraw, kPeelDraw, kLayerDraw
     Cull cull = Cull::None;
     std::uint32_t lightCount = 0; // lights.h's kLightCount: 0, or 1 to kMaxUnrolledLights
+    std::uint32_t positional = 0xffffffffu; // lights.h's kPositionalLights (positionalLights)
     std::size_t index() const {
-        return ((((((std::size_t(model) * 2 + interpolation) * 2 + storageLights) * 8 + lighting) * 2 + wireframe) *
-                     3 +
-                 layerPass) *
-                    2 +
-                (cull == Cull::Back)) *
-                   (kMaxUnrolledLights + 1) +
-               lightCount;
+        std::size_t i = std::size_t(model);
+        i = i * 2 + interpolation;
+        i = i * 2 + storageLights;
+        i = i * 8 + lighting;
+        i = i * 2 + wireframe;
+        i = i * 3 + layerPass;
+        i = i * 2 + (cull == Cull::Back);
+        i = i * (kMaxUnrolledLights + 1) + lightCount;
+        // A mask of the unrolled lights, or every bit (kMaxUnrolledLights bits, then one more value).
+        return i * ((1u << kMaxUnrolledLights) + 1) +
+               (positional == 0xffffffffu ? (1u << kMaxUnrolledLights) : positional);
     }
 };
-constexpr std::size_t kDrawKeys = kShadingModels * 2 * 2 * 8 * 2 * 3 * 2 * (kMaxUnrolledLights + 1);
 constexpr std::uint32_t kOpaqueDraw = 0, kPeelDraw = 1, kLayerDraw = 2;
 
 // draw.h's kPulled: the draw is not indexed and pull.vert fetches its corners.
@@ -277,11 +282,12 @@ VkPipeline createDrawPipeline(const vk::Context& ctx, VkPipelineLayout layout, V
     // array (lights.h's texelLightAt: no re-specialization at every bind on
     // lavapipe). The view covers at least the 65536 texels Vulkan guarantees,
     // more than the kMaxUniformLights lights that are ever read through it.
-    const std::uint32_t constants[8] = {key.model,     key.interpolation, key.storageLights, key.lighting,
-                                        key.wireframe, key.layerPass,     key.lightCount,    VK_TRUE};
-    const VkSpecializationMapEntry entries[8] = {{0, 0, 4},  {1, 4, 4},  {4, 8, 4},   {5, 12, 4},
-                                                 {6, 16, 4}, {7, 20, 4}, {10, 24, 4}, {11, 28, 4}};
-    VkSpecializationInfo spec = {8, entries, sizeof constants, constants};
+    const std::uint32_t constants[9] = {key.model,     key.interpolation, key.storageLights, key.lighting,
+                                        key.wireframe, key.layerPass,     key.lightCount,    VK_TRUE,
+                                        key.positional};
+    const VkSpecializationMapEntry entries[9] = {{0, 0, 4},   {1, 4, 4},   {4, 8, 4},   {5, 12, 4}, {6, 16, 4},
+                                                 {7, 20, 4}, {10, 24, 4}, {11, 28, 4}, {13, 32, 4}};
+    VkSpecializationInfo spec = {9, entries, sizeof constants, constants};
     VkPipelineShaderStageCreateInfo stages[2] = {};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -529,6 +535,7 @@ class RasterBackend final : public BackendImpl {
                                                                          : kInterpolationScreen;
         k.storageLights = needsStorageLights(f) ? VK_TRUE : VK_FALSE;
         k.lightCount = unrolledLightCount(f);
+        k.positional = positionalLights(f);
         k.lighting = lightingFeatures(f);
         k.wireframe = f.wireframe ? VK_TRUE : VK_FALSE;
         return k;
@@ -854,10 +861,9 @@ class RasterBackend final : public BackendImpl {
             vk::destroyBuffer(*b, ctx_);
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
-        for (VkPipeline& p : pipelines_) {
+        for (auto& [index, p] : pipelines_)
             if (p) vkDestroyPipeline(ctx_.device, p, nullptr);
-            p = VK_NULL_HANDLE;
-        }
+        pipelines_.clear();
         for (VkRenderPass p : {renderPass_, renderPassKeep_, peelFirst_, peelPass_})
             if (p) vkDestroyRenderPass(ctx_.device, p, nullptr);
         renderPassKeep_ = peelFirst_ = peelPass_ = VK_NULL_HANDLE;
@@ -892,7 +898,7 @@ class RasterBackend final : public BackendImpl {
     VkFramebuffer peelFramebuffer_ = VK_NULL_HANDLE; // accumulation and depth, once a frame has transparency
     Attachment accum_;
     vk::Buffer accumCopy_, layerKeys_, prevKeys_;
-    VkPipeline pipelines_[kDrawKeys] = {}; // by DrawKey::index(); created on first use
+    std::unordered_map<std::size_t, VkPipeline> pipelines_; // by DrawKey::index(); created on first use
     VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
     Attachment color_, depth_;
     vk::Timer timer_;

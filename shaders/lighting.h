@@ -23,6 +23,9 @@
 #ifndef VKSHADE_LIGHT_COUNT
 #define VKSHADE_LIGHT_COUNT frame.counts.z
 #endif
+#ifndef VKSHADE_LIGHT_MAY_BE_POSITIONAL
+#define VKSHADE_LIGHT_MAY_BE_POSITIONAL(i) true
+#endif
 
 // The direction of a vector with infinite components: the infinite ones.
 vec3 safeNormalizeInf(vec3 v) {
@@ -60,7 +63,7 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
         LightGpu light = VKSHADE_LIGHT(i);
         vec3 L = light.position.xyz;
         float f = 1.0;
-        if (light.position.w != 0.0) {
+        if (VKSHADE_LIGHT_MAY_BE_POSITIONAL(i) && light.position.w != 0.0) {
             vec3 toLight = light.position.xyz - P;
             float d = length(toLight);
             L = safeNormalize(toLight);

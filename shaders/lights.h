@@ -76,4 +76,11 @@ LightGpu texelLightAt(uint i) {
 layout(constant_id = 10) const uint kLightCount = 0u;
 #define VKSHADE_LIGHT_COUNT (kLightCount != 0u ? kLightCount : frame.counts.z)
 
+// Specialization constant 13: bit i clear when light i of the unrolled loop
+// is directional, which folds the point and spot code out of its evaluation
+// (lavapipe runs both sides of the branch on the light's w). All bits set:
+// read the kind from the light (the reference, and every loop by index).
+layout(constant_id = 13) const uint kPositionalLights = 0xffffffffu;
+#define VKSHADE_LIGHT_MAY_BE_POSITIONAL(i) ((i) >= 32u || ((kPositionalLights >> (i)) & 1u) != 0u)
+
 #endif
