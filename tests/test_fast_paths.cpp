@@ -1,8 +1,9 @@
 // Fast paths against the readable ones they stand beside. The compute
 // backend's passes specialized for one shading model (the frame's only one)
 // must give the same bits as the passes that read each item's model; the
-// raster backend's storage-buffer light pipelines (more lights than its
-// uniform array holds) must agree with the compute backend like its usual ones.
+// raster backend's storage-buffer light pipelines (more than the
+// kMaxUniformLights lights its usual ones read through their texel view) must
+// agree with the compute backend like its usual ones.
 #include <cstring>
 #include <memory>
 #include <string>
