@@ -299,7 +299,7 @@ TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
 }
 
 // Frames of 1 to kMaxUnrolledLights lights run passes specialized to their
-// count (the light loop unrolled, the lights read from the uniform array):
+// count (the light loop unrolled, the lights read through their texel view):
 // the reference passes' bits at every count from none to one past the
 // limit, in the models that light per vertex, per facet and per pixel.
 TEST(FastPaths, LightCountSpecializationsGiveTheReferenceBits) {
@@ -330,10 +330,10 @@ TEST(FastPaths, LightCountSpecializationsGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
-// 300 dim point lights, beyond the raster backend's uniform array of 256: its
-// pipelines read the lights from the storage buffer and must still agree with
-// the compute backend in every model; light 300 alone lights a corner red, so
-// dropping the lights past the array would show.
+// 300 dim point lights, beyond the kMaxUniformLights (256) that the raster
+// backend's usual pipelines read: its pipelines then read the storage buffer
+// and must still agree with the compute backend in every model; light 300
+// alone lights a corner red, so dropping the lights past the 256th would show.
 TEST(FastPaths, RasterBeyondTheUniformLightsAgreesWithCompute) {
     for (Shading model : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
         SCOPED_TRACE(toString(model));
@@ -353,7 +353,7 @@ TEST(FastPaths, RasterBeyondTheUniformLightsAgreesWithCompute) {
         // Without the last light the image is dim grey; with it, red dominates somewhere.
         bool red = false;
         for (const glm::vec4& p : raster.pixels) red = red || (p.r > 0.5f && p.r > 2.0f * p.g);
-        EXPECT_TRUE(red) << "light 300 (past the uniform array) is missing";
+        EXPECT_TRUE(red) << "light 300 (past the 256th) is missing";
     }
 }
 
