@@ -966,7 +966,8 @@ private:
     vk::Program args_, raster_, rasterClipped_, rasterExclusive_, rasterExclusiveClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
     FastPhongPass fastPhong_;
-    // By transparency, frame model, lighting features, light count and texel loads (passesFor).
+    // By transparency, frame model, lighting features, light count, texel loads, interpolation mode and
+    // positional lights (passesFor).
     std::map<std::array<std::uint32_t, 7>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
