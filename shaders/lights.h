@@ -68,11 +68,13 @@ LightGpu texelLightAt(uint i) {
 #define VKSHADE_LIGHT(i) texelLightAt(i)
 
 // Specialization constant 10: 0, or the frame's light count (1 to
-// kMaxUnrolledLights, with the uniform array). A loop of constant count is
-// unrolled, and each light is read at constant offsets, which lavapipe 22.3
-// does with one scalar load where a loop index makes every lane load on its
-// own (measured, 1M triangles at 1920x1080, two lights: Gouraud's vertex
-// pass 20 -> 15 ms, flat's setup pass 88 -> 74, Phong's shade pass 40 -> 39).
+// kMaxUnrolledLights, not from the storage buffer). A loop of constant count
+// is unrolled, and each light is read at constant offsets, which lavapipe
+// 22.3 does with one scalar load from the uniform array (one gather from the
+// texel view, texelLightAt) where a loop index makes every lane load on its
+// own (measured with the uniform array, 1M triangles at 1920x1080, two
+// lights: Gouraud's vertex pass 20 -> 15 ms, flat's setup pass 88 -> 74,
+// Phong's shade pass 40 -> 39).
 layout(constant_id = 10) const uint kLightCount = 0u;
 #define VKSHADE_LIGHT_COUNT (kLightCount != 0u ? kLightCount : frame.counts.z)
 
