@@ -170,6 +170,7 @@ struct SplitOptions {
     std::uint64_t maxWorkItems = 0;
     bool specializeModels = true; // RendererOptions::specializeModels
     bool texelLoads = true;       // RendererOptions::texelLoads
+    bool binning = true;          // RendererOptions::binning
     std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 

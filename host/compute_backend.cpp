@@ -16,6 +16,7 @@
 #include "timer.h"
 
 #include "args.comp.h"
+#include "bins.comp.h"
 #include "composite.comp.h"
 #include "raster.comp.h"
 #include "setup.comp.h"
@@ -39,7 +40,8 @@ constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
                                    {kBindingNormalsTexels, four}, {kBindingPositionsTexels, four},
                                    {kBindingFaceColorTexels, four},
                                    {kBindingTileListTexels, VK_FORMAT_R32_UINT},
-                                   {kBindingCountersTexels, VK_FORMAT_R32_UINT}, {kBindingLightsTexels, four}})
+                                   {kBindingCountersTexels, VK_FORMAT_R32_UINT}, {kBindingLightsTexels, four},
+                                   {kBindingBinRecordsTexels, four}, {kBindingTileItemsTexels, VK_FORMAT_R32_UINT}})
         t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
     return t;
 }();
@@ -57,6 +59,8 @@ constexpr std::size_t kTransparencyBytesPerPixel = 16 + 8 + 8;
 // (8 bytes each) and what one storage buffer holds; beyond that a batch's
 // triangles go through setup and raster in several ranges.
 constexpr std::size_t kMaxWorkItems = std::size_t(1) << 28;
+// A binned item's record (bins.comp): three uvec4.
+constexpr std::size_t kBinRecordBytes = 48;
 
 // A range of one batch's triangles that goes through setup -> args -> raster
 // with the work list to itself.
@@ -112,16 +116,32 @@ public:
             // 10.7 ms either way, at 3840x2160 49.3).
             // The fast path's opaque ones take a tile's only work item without
             // atomics (raster.comp's constant 12); the reference ones do not.
-            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which, std::uint32_t exclusive) {
-                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, 0, exclusive};
+            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which, std::uint32_t exclusive,
+                                  std::uint32_t binned = 0) {
+                // 13 (lights.h's) unused; 14: binning took the shared tiles' items.
+                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, 0, exclusive, 0, binned};
                 vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
             };
             makeRaster(raster_, 0, kEveryTriangle, 0);
             makeRaster(rasterClipped_, 1, kEveryTriangle, 0);
             makeRaster(rasterExclusive_, 0, kEveryTriangle, 1);
             makeRaster(rasterExclusiveClipped_, 1, kEveryTriangle, 1);
+            makeRaster(rasterBinned_, 0, kEveryTriangle, 1, 1);
             makeRaster(rasterPeel_, 0, kPeelTriangles, 0);
             makeRaster(rasterPeelClipped_, 1, kPeelTriangles, 0);
+            // Binning (bins.comp, constant 12): the scan, one workgroup;
+            // the scatter, an invocation per work item, reading the storage
+            // buffers like the raster pass; the binned raster pass, a 16x16
+            // workgroup per tile, without and with texel loads (constant 11).
+            auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x,
+                                std::uint32_t y) {
+                const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, texels, pass};
+                vk::createComputeProgram(p, ctx, layout_, kSpv_bins_comp, x, y, spec);
+            };
+            makeBins(binScan_, 0, 0, 256, 1);
+            makeBins(binScatter_, 1, 0, kGroupSize1D, 1);
+            makeBins(binTiles_[0], 2, 0, kTileSize, 1);
+            makeBins(binTiles_[1], 2, 1, kTileSize, 1);
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
             vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
@@ -162,6 +182,7 @@ public:
         resizeFrame(f.width, f.height);
         if (transparent) ensureTransparency();
         ensureWork();
+        ensureRecords();
         ensureClipList();
         limitRanges();
         growRangeCounts();
@@ -189,7 +210,7 @@ public:
                           frameInterpolation(f), framePositionalLights(f));
             const std::size_t bands = bandCount();
             vk::timerReserve(timer_, ctx_,
-                             std::uint32_t(1 + bands * (4 + 4 * ranges_.size() + 2 * geometry_.batches.size() +
+                             std::uint32_t(1 + bands * (4 + 5 * ranges_.size() + 2 * geometry_.batches.size() +
                                                        (transparent ? 1 + kMaxTransparentLayers *
                                                                               (2 + 4 * ranges_.size()) : 0))));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
@@ -223,11 +244,13 @@ public:
         stats.bands = bandCount();
         stats.shadePairs = shadesPairs(frameModel(f));
         stats.rowSpans = rowSpans();
+        stats.binning = binning();
         stats.texelLoads = texelLoads();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
-                                  uniformLights_.size + image_.size + tileFlags_.size + tileItems_.size + tileList_.size +
+                                  uniformLights_.size + image_.size + tileFlags_.size + tileItems_.size + binRecords_.size +
+                                  tileList_.size +
                                   homogeneousList_.size +
                                   fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size +
                                   transparentList_.size + peelState_.size + peelArgs_.size;
@@ -274,6 +297,15 @@ private:
     bool rowSpans() const {
         return shadeByTiles() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
+    }
+
+    // Whether the opaque items of unclipped triangles are binned per tile
+    // (bins.comp) where tiles have several, instead of walked one per
+    // invocation with atomics: in the fast path, for frames of large
+    // triangles (config.h's kBinMinPixelsPerTriangle).
+    bool binning() const {
+        return shadeByTiles() && split_.binning &&
+               std::uint64_t(width_) * height_ >= std::uint64_t(kBinMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
     // Whether the passes read their hot inputs through the texel views
@@ -413,7 +445,12 @@ private:
     bool refit(const std::vector<std::uint32_t>& counts) {
         std::size_t peak = 0;
         for (std::uint32_t c : counts) peak = std::max<std::size_t>(peak, c);
-        if (peak <= workCapacity_) return false;
+        if (peak <= workCapacity_) {
+            // Binning's records: a frame with more items than their list renders again with room.
+            if (!binning() || peak <= recordCapacity_) return false;
+            growRecords(peak);
+            return true;
+        }
         const std::size_t limit = maxWorkCapacity();
         if (workCapacity_ < limit) {
             growWork(std::min(peak, limit));
@@ -467,6 +504,7 @@ private:
     struct RangePrograms {
         const vk::Program *setup, *clip, *raster, *rasterClipped;
         bool indirectSetup = false; // the setup dispatch comes from peelArgs_ (the peel passes)
+        bool binned = false;        // the unclipped items through bins.comp instead of `raster`
     };
 
     // Setup, clip, args and raster over range r (its batch's set bound), then
@@ -506,6 +544,8 @@ private:
         vk::timerMark(timer_, cmd, "args");
 
         // The items of unclipped triangles, then those of clipped ones (raster.comp).
+        // With binning, the items of tiles with several go through bins.comp first.
+        if (p.binned) recordBins(cmd, push);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.raster->pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         passBarrier(cmd); // both update the visibility buffer
@@ -525,8 +565,35 @@ private:
                              nullptr, 0, nullptr);
         static_assert(offsetof(Counters, clipCount) == offsetof(Counters, workCount) + 8);
         vkCmdFillBuffer(cmd, counters_.buffer, offsetof(Counters, workCount), 3 * sizeof(std::uint32_t), 0u);
+        vkCmdFillBuffer(cmd, tileItems_.buffer, 0, VK_WHOLE_SIZE, 0u); // the counts are the range's
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    }
+
+    // Binning of the range's unclipped items (bins.comp): the scan of the
+    // tiles' counts, the records, a workgroup per tile with records. push:
+    // the indirect passes' (the args pass's), with the record capacity.
+    void recordBins(VkCommandBuffer cmd, PassPush push) {
+        push.first = std::uint32_t(recordCapacity_);
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        // Each pass's writes are visible to the indirect reads after it: the
+        // validation layer counts the scan's writes of the counters as every
+        // bins.comp pass's (one shader module).
+        auto barrier = [&] {
+            computeBarrier(cmd, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT,
+                           VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+        };
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binScan_.pipeline);
+        vkCmdDispatch(cmd, 1, 1, 1);
+        barrier();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binScatter_.pipeline);
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+        barrier();
+        vk::timerMark(timer_, cmd, "bins");
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binTiles_[texelLoads() ? 1 : 0].pipeline);
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, binArgs));
+        barrier();
     }
 
     // One band of the image (all of it unless it exceeds one storage buffer):
@@ -579,8 +646,8 @@ private:
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
                                {spans ? &passes.setupSpans : &passes.setup, &passes.clip,
-                                shadeByTiles() ? &rasterExclusive_ : &raster_,
-                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_},
+                                binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_,
+                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binning()},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -717,7 +784,8 @@ private:
         vk::createBuffer(tileList_, ctx_, tiles * 4, kTexelReadUsage, vk::MemoryUse::Device);
         // Image-aligned rows of tiles: a band that starts inside a tile reaches one row more.
         const std::size_t itemTiles = std::size_t((width + kTileSize - 1) / kTileSize) * ((rows + kTileSize - 1) / kTileSize + 1);
-        vk::createBuffer(tileItems_, ctx_, itemTiles * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Device);
+        // Four arrays (config.h): counts, and binning's first records, cursors and listed tiles.
+        vk::createBuffer(tileItems_, ctx_, 4 * itemTiles * 4, kTexelReadUsage, vk::MemoryUse::Device);
         bandRows_ = std::uint32_t(rows);
         imageTiles_ = std::size_t((width + kTileSize - 1) / kTileSize) * ((height + kTileSize - 1) / kTileSize);
         width_ = width;
@@ -855,6 +923,25 @@ private:
                           std::max<std::size_t>({65536, geometry_.triangleCount / 4 + 2 * imageTiles_, workCapacity_})));
     }
 
+    // Binning's records (bins.comp), 48 bytes an item: as many as the work
+    // list's items at most, grown to fit a frame's (refit), from a first
+    // guess of every tile of the image twice.
+    void ensureRecords() {
+        if (binRecords_.buffer) return;
+        growRecords(std::min(workCapacity_, std::max<std::size_t>(65536, 2 * imageTiles_)));
+    }
+
+    void growRecords(std::size_t records) {
+        vkDeviceWaitIdle(ctx_.device);
+        vk::destroyBuffer(binRecords_, ctx_);
+        recordCapacity_ = 0;
+        descriptorsDirty_ = true;
+        const std::size_t capacity = std::min(workCapacity_, records + records / 4);
+        vk::createBuffer(binRecords_, ctx_, std::max<std::size_t>(capacity, 1) * kBinRecordBytes, kTexelReadUsage,
+                         vk::MemoryUse::Device);
+        recordCapacity_ = capacity;
+    }
+
     void growWork(std::size_t items) {
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(work_, ctx_);
@@ -907,6 +994,9 @@ private:
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileItems] = &tileItems_;
+            b[kBindingBinRecords] = &binRecords_;
+            b[kBindingBinRecordsTexels] = &binRecords_;
+            b[kBindingTileItemsTexels] = &tileItems_;
             b[kBindingTileList] = &tileList_;
             b[kBindingHomogeneous] = &homogeneousList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
@@ -936,7 +1026,8 @@ private:
     void destroy() {
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
-                              &color_, &clipList_, &image_, &tileFlags_, &tileItems_, &tileList_, &homogeneousList_, &accum_,
+                              &color_, &clipList_, &image_, &tileFlags_, &tileItems_, &binRecords_, &tileList_,
+                              &homogeneousList_, &accum_,
                               &layerKeys_, &prevKeys_,
                               &transparentList_, &peelState_, &peelArgs_})
             vk::destroyBuffer(*b, ctx_);
@@ -950,7 +1041,7 @@ private:
         passes_.clear();
         for (vk::Program* p :
              {&args_, &raster_, &rasterClipped_, &rasterExclusive_, &rasterExclusiveClipped_, &rasterPeel_, &rasterPeelClipped_, &tiles_, &composite_,
-              &peelArgsPass_, &moveKeys_, &moveKeysTiles_})
+              &peelArgsPass_, &moveKeys_, &moveKeysTiles_, &rasterBinned_, &binScan_, &binScatter_, &binTiles_[0], &binTiles_[1]})
             vk::destroyProgram(*p, ctx_);
         destroyFastPhong(fastPhong_, ctx_);
         vk::destroyPipelineLayout(layout_, ctx_);
@@ -965,6 +1056,8 @@ private:
     glm::vec4 backgroundColor_{0.0f}; // this frame's
     vk::Program args_, raster_, rasterClipped_, rasterExclusive_, rasterExclusiveClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
+    vk::Program rasterBinned_; // rasterExclusive_ leaving the binned items
+    vk::Program binScan_, binScatter_, binTiles_[2]; // bins.comp; binTiles_[1] reads through texel views
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count, texel loads, interpolation mode and
     // positional lights (passesFor).
@@ -976,7 +1069,8 @@ private:
     vk::Buffer clipList_;      // uint per triangle of the longest setup range
     vk::Buffer image_;         // the whole image's colour when it is rendered in bands (bandCount() > 1)
     vk::Buffer tileFlags_, tileList_; // uint per 16x16 tile of a band: covered, and the covered tiles' list
-    vk::Buffer tileItems_;            // uint per image-aligned tile reaching into a band: its work items
+    vk::Buffer tileItems_;            // 4 uint per image-aligned tile reaching into a band: its work items, bins
+    vk::Buffer binRecords_;           // bins.comp's records, recordCapacity_ of them
     vk::Buffer accum_, layerKeys_, prevKeys_; // transparency, per pixel of a band (once a frame has it)
     // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
     vk::Buffer transparentList_, peelState_, peelArgs_;
@@ -986,6 +1080,7 @@ private:
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)
     std::size_t imageTiles_ = 0;
     std::size_t workCapacity_ = 0;
+    std::size_t recordCapacity_ = 0;
     std::size_t lightBytes_ = 0, uniformLightBytes_ = 0;
     bool descriptorsDirty_ = true;
     bool texelViewsWhole_ = false; // every texel view covers its whole buffer (writeDescriptors)

@@ -143,6 +143,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
             split.maxWorkItems = options.maxWorkItems;
             split.specializeModels = options.specializeModels;
             split.texelLoads = options.texelLoads;
+            split.binning = options.binning;
             split.maxBandRows = options.maxBandRows;
             impl_->backend = options.backend == Backend::Compute ? createComputeBackend(impl_->ctx, split)
                                                                  : createRasterBackend(impl_->ctx, split);

@@ -86,6 +86,12 @@ struct RendererOptions {
     // false, from the storage buffers (the same bits; on lavapipe a texel
     // fetch costs a fraction of a storage-buffer load).
     bool texelLoads = true;
+    // Compute backend, with specializeModels: the raster work of large
+    // triangles binned per 16x16 tile, a workgroup per tile keeping each
+    // pixel's nearest triangle in a register; false walks each (triangle,
+    // tile) item in one invocation with atomics where items meet (the same
+    // bits).
+    bool binning = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
     std::size_t maxBandRows = 0;
@@ -128,6 +134,7 @@ struct FrameStats {
     std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
     bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
+    bool binning = false;              // compute: large triangles' items were binned per tile (RendererOptions::binning)
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)

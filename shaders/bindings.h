@@ -45,6 +45,7 @@ layout(set = 0, binding = kBindingPeel, std430) buffer PeelState {
 layout(set = 0, binding = kBindingPeelArgs, std430) buffer PeelArgs { uvec4 peelArgs[]; };
 layout(set = 0, binding = kBindingHomogeneous, std430) buffer HomogeneousList { uint homogeneousList[]; };
 layout(set = 0, binding = kBindingTileItems, std430) buffer TileItems { uint tileItems[]; };
+layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecords { uvec4 binRecords[]; };
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {
@@ -101,6 +102,13 @@ bool frameMayUse(uint model) {
 // (a work item's), which reaches into the band (push.bandFirst).
 uint tileItemIndex(uvec2 tile) {
     return (tile.y - push.bandFirst / kTileSize) * frame.size.z + tile.x;
+}
+
+// The length of each of tileItems' four arrays in this band: its tiles, and
+// a row more for a band that starts inside one (the host's buffer has room
+// for the tallest band).
+uint tileItemCount() {
+    return frame.size.z * ((push.bandRows + kTileSize - 1u) / kTileSize + 1u);
 }
 
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).

@@ -46,6 +46,18 @@ VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 64u);
 // frames with at least this many pixels per triangle (the compute backend's
 // shadesPairs).
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 512u);
+// Binning (bins.comp) in frames with at least this many pixels per triangle
+// (the compute backend's binning()): where tiles meet large triangles' items.
+// Measured on lavapipe (compute frame, constant shading, alternated runs):
+// 1K triangles at 1920x1080 (2,100 pixels each) raster pass 14-16 -> 7.3-10.3
+// ms; at 512x512 (270 each) 2.0 -> 1.8 plus 0.3 for the bin passes; 16K
+// triangles and the teapot at 1920x1080 (mostly drawn in place) 0.3-0.5 ms
+// slower.
+VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 1024u);
+// A tile with more items than this keeps the raster pass's atomics: one
+// binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
+// invocation's loops after about 65K iterations in all.
+VKSHADE_CONST(uint, kMaxBinnedItems, 2048u);
 
 // Triangles one setup invocation handles in turn (amortises its fixed cost),
 // at most; fewer when that would leave fewer than kSetupMinGroups workgroups
@@ -154,11 +166,21 @@ VKSHADE_CONST(uint, kBindingTileListTexels, 32u);   // R32UI over binding 15: on
 VKSHADE_CONST(uint, kBindingCountersTexels, 33u);   // R32UI over binding 10: Counters' words
 VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's word (types.h checks it)
 // Per 16x16 tile of the image that reaches into the band (image-aligned
-// rows of tiles, from the one holding the band's first row): the work items
-// the setup and clip passes appended for it this band. The fast path's
-// raster pass takes an item that is its tile's only one without atomics.
+// rows of tiles, from the one holding the band's first row), four arrays of
+// n = tileItemCount() words (bindings.h): the work items the setup and clip
+// passes appended for it this setup range; then, for binning (bins.comp),
+// its first bin record, the cursor past its last, and the list of tiles with
+// items. The fast path's raster pass takes an item that is its tile's only
+// one without atomics.
 VKSHADE_CONST(uint, kBindingTileItems, 34u);
-VKSHADE_CONST(uint, kBindingCount, 35u);
+// Binning (bins.comp): per work item of an unclipped triangle, its tile's
+// run of the list, three uvec4 (the snapped corners, the depth plane, the
+// key's triangle), and the same buffer as an RGBA32UI texel view.
+VKSHADE_CONST(uint, kBindingBinRecords, 35u);
+VKSHADE_CONST(uint, kBindingBinRecordsTexels, 36u);
+VKSHADE_CONST(uint, kBindingTileItemsTexels, 37u); // R32UI over binding 34
+VKSHADE_CONST(uint, kBinsWord, 24u);               // Counters::bins.x's word (types.h checks it)
+VKSHADE_CONST(uint, kBindingCount, 38u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);

@@ -19,6 +19,10 @@ layout(local_size_x_id = 0) in;
 // lanes, each a compare-and-swap loop: the full-screen triangle's raster
 // pass at 1920x1080 took 12.8 ms with atomics, 6.7 with plain stores.
 layout(constant_id = 12) const bool kExclusiveTiles = false;
+// Specialization constant 14, with binning (bins.comp): the items of
+// unclipped triangles in tiles with more than one item this setup range were
+// binned, and the binned raster pass has taken them.
+layout(constant_id = 14) const bool kBinnedTiles = false;
 
 void main() {
     uint i = linearIndex();
@@ -35,8 +39,10 @@ void main() {
     uvec2 tile = uvec2(item.y & 0xffffu, (item.y & ~kClippedItem) >> 16);
     ivec2 corner = ivec2(tile * kTileSize);
     ivec4 rect = ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1));
-    bool exclusive = kExclusiveTiles && kTriangles != kPeelTriangles && tileItems[tileItemIndex(tile)] == 1u;
+    uint items = kExclusiveTiles ? tileItems[tileItemIndex(tile)] : 0u;
+    bool exclusive = kExclusiveTiles && kTriangles != kPeelTriangles && items == 1u;
+    bool binned = kBinnedTiles && !kClipping && items > 1u && items <= kMaxBinnedItems; // bins.comp's binnedTile
     // Each walk in a loop of its own, which lavapipe skips when no lane takes it.
     for (uint once = exclusive ? 1u : 0u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, true);
-    for (uint once = exclusive ? 0u : 1u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, false);
+    for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, false);
 }

@@ -73,6 +73,8 @@ struct Counters {
     uvec4 shadeArgs;   // VkDispatchIndirectCommand for the shade pass over covered tiles
     uvec4 homogeneous; // x: pixels the shade pass listed for the homogeneous pass (homogeneousList)
     uvec4 homogeneousArgs; // VkDispatchIndirectCommand for that pass
+    uvec4 bins;        // x: tiles with binned items this setup range (bins.comp's list)
+    uvec4 binArgs;     // VkDispatchIndirectCommand for the binned raster pass, a workgroup per tile
 };
 
 #ifdef __cplusplus
@@ -84,8 +86,9 @@ static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 48);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
-static_assert(sizeof(Counters) == 96);
+static_assert(sizeof(Counters) == 128);
 static_assert(offsetof(Counters, tileCount) == 4 * kTileCountWord);
+static_assert(offsetof(Counters, bins) == 4 * kBinsWord);
 } // namespace vkshade::gpu
 #endif
 

@@ -5,6 +5,7 @@
 // kMaxUniformLights lights its usual ones read through their texel view) must
 // agree with the compute backend like its usual ones.
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -169,6 +170,66 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// The big triangles of the two tests below: a backdrop filling the image,
+// a big triangle in front of it, one the near plane cuts (the eye is at
+// z = 3) and, with `sharedEdge`, in front of all two triangles whose shared
+// edge x = 0 runs through the centres of the image's middle column when it
+// is an odd number of pixels across (the top-left rule gives them to one).
+MeshPart bigTriangles(bool sharedEdge) {
+    MeshPart big;
+    big.positions = {{-5.0f, -4.0f, -1.5f}, {5.0f, -4.0f, -1.5f}, {5.0f, 4.0f, -1.5f}, {-5.0f, 4.0f, -1.5f},
+                     {-1.6f, -1.0f, -0.5f}, {1.4f, -1.2f, -0.4f}, {-0.2f, 1.3f, 0.6f},
+                     {-1.2f, -0.2f, -1.0f}, {-0.4f, 0.9f, 5.0f}, {0.9f, 0.7f, -2.0f}};
+    big.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+    if (sharedEdge) {
+        big.positions.insert(big.positions.end(),
+                             {{-0.6f, -0.9f, 1.0f}, {0.0f, -0.9f, 1.0f}, {0.0f, -0.3f, 1.0f}, {0.6f, -0.9f, 1.0f}});
+        big.triangles.insert(big.triangles.end(), {{10, 11, 12}, {11, 13, 12}});
+    }
+    return big;
+}
+
+// The fast path's bits against the reference passes' for `big` and a sphere
+// of `sphereTriangles` through the big triangle, before the backdrop, in
+// three models, whole and in `batchTriangles` batches and 40-row bands;
+// `check` sees the fast renderer after each frame.
+void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int width, int height,
+                         std::size_t batchTriangles, const std::function<void(const Renderer&)>& check) {
+    for (bool split : {false, true}) {
+        RendererOptions o;
+        o.validation = true;
+        o.maxBatchTriangles = split ? batchTriangles : 0;
+        o.maxBandRows = split ? 40 : 0;
+        Renderer fast(o);
+        o.specializeModels = false;
+        Renderer reference(o);
+        for (Shading model : {Shading::Triangles, Shading::Depth, Shading::Gouraud}) {
+            SCOPED_TRACE(std::string(toString(model)) + (split ? " in batches and bands" : ""));
+            Scene s = basicScene(width, height, {0.0f, 0.0f, 3.0f});
+            addObject(s, model);
+            addObject(s, model, {0.2f, 0.5f, 0.7f});
+            s.objects[1].transform.translate = {0.6f, 0.3f, -0.8f};
+            s.objects[1].transform.scale = glm::vec3(0.6f);
+            const Geometry g =
+                buildGeometry(s, std::vector<Mesh>{meshOf(big), meshOf(makeSphereWithTriangles(sphereTriangles))});
+            const FrameParams frame = frameFromScene(s, g);
+            reference.upload(g);
+            fast.upload(g);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            EXPECT_EQ(countNonBackground(image, s.background), image.pixels.size()) << "the backdrop fills the image";
+            EXPECT_FALSE(reference.stats().binning);
+            if (split) {
+                EXPECT_GT(fast.stats().batches, 1u);
+                EXPECT_GT(fast.stats().bands, std::size_t(height / 40));
+            }
+            check(fast);
+        }
+        for (Renderer* r : {&reference, &fast})
+            for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    }
+}
+
 // The fast path's raster pass takes a work item that is its tile's only one
 // with a plain read and write instead of an atomic (raster.comp's
 // kExclusiveTiles): the reference bits, which use atomics throughout, with
@@ -178,46 +239,26 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
 // backdrop, the backdrop's diagonal), a triangle the near plane cuts (the
 // clip pass's items), and bands that start inside a row of tiles.
 TEST(FastPaths, ExclusiveTilesGiveTheReferenceBits) {
-    MeshPart big;
-    big.positions = {{-5.0f, -4.0f, -1.5f}, {5.0f, -4.0f, -1.5f}, {5.0f, 4.0f, -1.5f}, {-5.0f, 4.0f, -1.5f},
-                     {-1.6f, -1.0f, -0.5f}, {1.4f, -1.2f, -0.4f}, {-0.2f, 1.3f, 0.6f}, // in front of the backdrop
-                     {-1.2f, -0.2f, -1.0f}, {-0.4f, 0.9f, 5.0f}, {0.9f, 0.7f, -2.0f}}; // the eye is at z = 3
-    big.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {7, 8, 9}};
-    struct Split {
-        std::size_t batchTriangles, bandRows;
-    };
-    for (Split split : {Split{0, 0}, Split{300, 40}}) {
-        RendererOptions o;
-        o.validation = true;
-        o.maxBatchTriangles = split.batchTriangles;
-        o.maxBandRows = split.bandRows;
-        Renderer fast(o);
-        o.specializeModels = false;
-        Renderer reference(o);
-        for (Shading model : {Shading::Triangles, Shading::Depth, Shading::Gouraud}) {
-            SCOPED_TRACE(std::string(toString(model)) + (split.bandRows ? " in batches and bands" : ""));
-            Scene s = basicScene(200, 150, {0.0f, 0.0f, 3.0f});
-            addObject(s, model);
-            addObject(s, model, {0.2f, 0.5f, 0.7f});
-            s.objects[1].transform.translate = {0.6f, 0.3f, -0.8f}; // through the big triangle, before the backdrop
-            s.objects[1].transform.scale = glm::vec3(0.6f);
-            const Geometry g =
-                buildGeometry(s, std::vector<Mesh>{meshOf(big), meshOf(makeSphereWithTriangles(1200))});
-            const FrameParams frame = frameFromScene(s, g);
-            reference.upload(g);
-            fast.upload(g);
-            Image expected = reference.render(frame), image = fast.render(frame);
-            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-            EXPECT_EQ(countNonBackground(image, s.background), image.pixels.size()) << "the backdrop fills the image";
-            EXPECT_GT(fast.stats().workItems, 100u) << "not a valuable test: few large triangles";
-            if (split.bandRows) {
-                EXPECT_GT(fast.stats().batches, 1u);
-                EXPECT_GT(fast.stats().bands, 3u);
-            }
-        }
-        for (Renderer* r : {&reference, &fast})
-            for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
-    }
+    expectReferenceBits(bigTriangles(false), 1200, 200, 150, 300, [](const Renderer& fast) {
+        EXPECT_GT(fast.stats().workItems, 100u) << "not a valuable test: few large triangles";
+    });
+}
+
+// Binning (bins.comp): in frames of large triangles, the items of a tile
+// with several go to a workgroup that owns the tile, whose invocations keep
+// their row's nearest keys over the tile's records. The reference bits,
+// with those tiles' items in front of and behind triangles the setup pass
+// drew in place (a sphere of a few dozen triangles, some small, some not)
+// and an earlier range's (a later batch), a lone item beside them (the
+// backdrop away from the rest), a triangle the near plane cuts (the clip
+// pass's items, which keep their atomics), an edge through pixel centres
+// (the top-left rule), and bands that start inside a row of tiles (the
+// binned tiles' rows in two bands).
+TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
+    expectReferenceBits(bigTriangles(true), 48, 321, 241, 12, [](const Renderer& fast) {
+        EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame's triangles are not binned";
+        EXPECT_GT(fast.stats().workItems, 200u) << "not a valuable test: few large triangles";
+    });
 }
 
 // The passes read their inputs through texel views of the storage buffers
