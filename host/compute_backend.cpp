@@ -116,32 +116,16 @@ public:
             // 10.7 ms either way, at 3840x2160 49.3).
             // The fast path's opaque ones take a tile's only work item without
             // atomics (raster.comp's constant 12); the reference ones do not.
-            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which, std::uint32_t exclusive,
-                                  std::uint32_t binned = 0) {
-                // 13 (lights.h's) unused; 14: binning took the shared tiles' items.
-                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, 0, exclusive, 0, binned};
+            auto makeRaster = [&](vk::Program& p, std::uint32_t clip, std::uint32_t which, std::uint32_t exclusive) {
+                const std::uint32_t spec[] = {kFrameModelAny, clip, 1, kLightingAll, 0, 0, which, 0, 0, 0, exclusive};
                 vk::createComputeProgram(p, ctx, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
             };
             makeRaster(raster_, 0, kEveryTriangle, 0);
             makeRaster(rasterClipped_, 1, kEveryTriangle, 0);
             makeRaster(rasterExclusive_, 0, kEveryTriangle, 1);
             makeRaster(rasterExclusiveClipped_, 1, kEveryTriangle, 1);
-            makeRaster(rasterBinned_, 0, kEveryTriangle, 1, 1);
             makeRaster(rasterPeel_, 0, kPeelTriangles, 0);
             makeRaster(rasterPeelClipped_, 1, kPeelTriangles, 0);
-            // Binning (bins.comp, constant 12): the scan, one workgroup;
-            // the scatter, an invocation per work item, reading the storage
-            // buffers like the raster pass; the binned raster pass, a 16x16
-            // workgroup per tile, without and with texel loads (constant 11).
-            auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x,
-                                std::uint32_t y) {
-                const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, texels, pass};
-                vk::createComputeProgram(p, ctx, layout_, kSpv_bins_comp, x, y, spec);
-            };
-            makeBins(binScan_, 0, 0, 256, 1);
-            makeBins(binScatter_, 1, 0, kGroupSize1D, 1);
-            makeBins(binTiles_[0], 2, 0, kTileSize, 1);
-            makeBins(binTiles_[1], 2, 1, kTileSize, 1);
             vk::createComputeProgram(tiles_, ctx, layout_, kSpv_tiles_comp, kGroupSize1D, 1);
             vk::createComputeProgram(peelArgsPass_, ctx, layout_, kSpv_peelargs_comp, 1, 1);
             const std::uint32_t move[] = {kShadingConstant, 1, 1, 0, kShadeMoveKeys},
@@ -182,7 +166,10 @@ public:
         resizeFrame(f.width, f.height);
         if (transparent) ensureTransparency();
         ensureWork();
-        ensureRecords();
+        if (binning()) {
+            ensureRecords();
+            ensureBinPrograms();
+        }
         ensureClipList();
         limitRanges();
         growRangeCounts();
@@ -343,6 +330,28 @@ private:
         for (Shading s : f.shading)
             if (s != f.shading.front()) return kFrameModelAny;
         return std::uint32_t(f.shading.front());
+    }
+
+    // Binning's passes (bins.comp, constant 12), made by the first frame that
+    // bins: the scan, one workgroup; the scatter, an invocation per work item,
+    // reading the storage buffers like the raster pass; the binned raster
+    // pass, 16 invocations a tile, without and with texel loads (constant
+    // 11); and the raster pass that leaves the binned items (raster.comp's
+    // constant 14; 13 is lights.h's, unused).
+    void ensureBinPrograms() {
+        if (binTiles_[1].pipeline) return;
+        auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x) {
+            const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, texels, pass};
+            vk::createComputeProgram(p, ctx_, layout_, kSpv_bins_comp, x, 1, spec);
+        };
+        if (!rasterBinned_.pipeline) {
+            const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, 0, 1, 0, 1};
+            vk::createComputeProgram(rasterBinned_, ctx_, layout_, kSpv_raster_comp, kGroupSize1D, 1, spec);
+        }
+        if (!binScan_.pipeline) makeBins(binScan_, 0, 0, 256);
+        if (!binScatter_.pipeline) makeBins(binScatter_, 1, 0, kGroupSize1D);
+        if (!binTiles_[0].pipeline) makeBins(binTiles_[0], 2, 0, kTileSize);
+        makeBins(binTiles_[1], 2, 1, kTileSize);
     }
 
     // Created on first use (each specialization is a pipeline compile), kept.
@@ -994,8 +1003,9 @@ private:
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileItems] = &tileItems_;
-            b[kBindingBinRecords] = &binRecords_;
-            b[kBindingBinRecordsTexels] = &binRecords_;
+            // Binning's records, or the visibility buffer in their place until a frame bins.
+            b[kBindingBinRecords] = binRecords_.buffer ? &binRecords_ : &visibility_;
+            b[kBindingBinRecordsTexels] = binRecords_.buffer ? &binRecords_ : &visibility_;
             b[kBindingTileItemsTexels] = &tileItems_;
             b[kBindingTileList] = &tileList_;
             b[kBindingHomogeneous] = &homogeneousList_;
