@@ -4,6 +4,7 @@
 // raster backend's storage-buffer light pipelines (more than the
 // kMaxUniformLights lights its usual ones read through their texel view) must
 // agree with the compute backend like its usual ones.
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -259,6 +260,43 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
         EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame's triangles are not binned";
         EXPECT_GT(fast.stats().workItems, 200u) << "not a valuable test: few large triangles";
     });
+}
+
+// A tile with more than kMaxBinnedItems items keeps the raster pass's
+// atomics (bins.comp's binnedTile): an invocation of the binned pass would
+// walk 16 pixels per item, and lavapipe stops an invocation's loops after
+// about 65K iterations. The reference bits with 4,200 triangles of 1,000
+// pixels or more around the image's centre, each nearer than the last, in a
+// frame that bins (just over 1,024 pixels a triangle).
+TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
+    const std::uint32_t count = 4200;
+    MeshPart crowd;
+    for (std::uint32_t k = 0; k < count; ++k) {
+        const float a = 2.39996f * float(k), z = -0.5f + 1e-4f * float(k); // the golden angle apart
+        for (int c = 0; c < 3; ++c) {
+            const float t = a + 2.0944f * float(c);
+            crowd.positions.push_back({0.05f * std::cos(t) + 0.01f, 0.05f * std::sin(t) - 0.01f, z});
+        }
+        crowd.triangles.push_back({3 * k, 3 * k + 1, 3 * k + 2});
+    }
+    RendererOptions o;
+    o.validation = true;
+    Renderer fast(o);
+    o.specializeModels = false;
+    Renderer reference(o);
+    Scene s = basicScene(2112, 2112, {0.0f, 0.0f, 3.0f});
+    addObject(s, Shading::Triangles);
+    const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(crowd)});
+    const FrameParams frame = frameFromScene(s, g);
+    reference.upload(g);
+    fast.upload(g);
+    Image expected = reference.render(frame), image = fast.render(frame);
+    EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
+    EXPECT_GT(fast.stats().workItems, std::size_t(count) * 4) << "not a valuable test: small triangles";
+    EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+    EXPECT_GT(countNonBackground(image, s.background), 4000u) << "not a valuable test: the crowd covers little";
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
 // The passes read their inputs through texel views of the storage buffers
