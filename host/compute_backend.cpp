@@ -290,8 +290,9 @@ private:
     // (bins.comp) where tiles have several, instead of walked one per
     // invocation with atomics: in the fast path, for frames of large
     // triangles (config.h's kBinMinPixelsPerTriangle).
+    // (A lone triangle's items have a tile each: nothing to bin.)
     bool binning() const {
-        return shadeByTiles() && split_.binning &&
+        return shadeByTiles() && split_.binning && geometry_.triangleCount > 1 &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kBinMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
