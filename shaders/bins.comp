@@ -45,6 +45,9 @@ uint firstWord(uint t) { return tileItemCount() + t; }
 uint cursorWord(uint t) { return 2u * tileItemCount() + t; }
 uint listWord(uint i) { return 3u * tileItemCount() + i; }
 
+// The list's flag of a tile whose pixels hold no key yet.
+const uint kFreshTile = 0x80000000u;
+
 // The scan: an exclusive prefix sum of the counts, a run of tiles per
 // invocation, then across the invocations in shared memory.
 const uint kScanSize = 256u; // the host's workgroup size for this pass
@@ -88,7 +91,11 @@ void scan() {
         tileItems[firstWord(t)] = record;
         tileItems[cursorWord(t)] = record;
         if (c != 0u) {
-            tileItems[listWord(slot++)] = t;
+            // The top bit: no pass has written a key into the tile yet (read
+            // before its flags are set below; a flag this pass sets for a
+            // neighbour in the same tile of the band only makes it read).
+            uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
+            tileItems[listWord(slot++)] = t | (tileFresh(tile) ? kFreshTile : 0u);
             // Its tiles of the band will hold a triangle, most likely: the
             // shade pass takes them (and writes only the pixels with a key).
             uint y = (t / frame.size.z + push.bandFirst / kTileSize) * kTileSize, x = t % frame.size.z;
@@ -145,7 +152,7 @@ uint tileItemsAt(uint word) {
 void rasterTile() {
     uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
     if (group >= (kTexelLoads ? texel(countersTexels, kBinsWord).x : counters.bins.x)) return;
-    uint t = tileItemsAt(listWord(group));
+    uint listed = tileItemsAt(listWord(group)), t = listed & ~kFreshTile;
     uint first = tileItemsAt(firstWord(t)), last = min(tileItemsAt(cursorWord(t)), push.first);
     uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
     // This invocation's row of the tile, its pixels in the image and band.
@@ -155,8 +162,11 @@ void rasterTile() {
     uint index = rowInside ? uint(y - int(push.bandFirst)) * frame.size.x + uint(x0) : 0u;
     // The keys so far (the setup pass's in-place triangles, the earlier
     // ranges'), kept here over the tile's records.
+    // A fresh tile's are all empty (a loop of no trips reads none).
     uint64_t keys[kTileSize];
-    [[dont_unroll]] for (int i = 0; i < n; ++i) keys[i] = keyAt(index + uint(i));
+    [[dont_unroll]] for (int i = 0; i < n; ++i) keys[i] = ~0ul;
+    int reads = (listed & kFreshTile) != 0u ? 0 : n;
+    [[dont_unroll]] for (int i = 0; i < reads; ++i) keys[i] = keyAt(index + uint(i));
     uint changed = 0u;
     int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2, py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
     float dy = float(y) + 0.5;

@@ -42,7 +42,12 @@ void main() {
     uint items = kExclusiveTiles ? tileItems[tileItemIndex(tile)] : 0u;
     bool exclusive = kExclusiveTiles && kTriangles != kPeelTriangles && items == 1u;
     bool binned = kBinnedTiles && !kClipping && items > 1u && items <= kMaxBinnedItems; // bins.comp's binnedTile
+    // A lone item whose tile no pass has written to yet stores its keys without reading.
+    bool fresh = exclusive && tileFresh(tile);
     // Each walk in a loop of its own, which lavapipe skips when no lane takes it.
-    for (uint once = exclusive ? 1u : 0u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, true);
-    for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, false);
+    for (uint once = fresh ? 1u : 0u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, true, true);
+    for (uint once = exclusive && !fresh ? 1u : 0u; once > 0u; --once)
+        rasterizeRect(s, push.base + item.x, rect, true, false);
+    for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once)
+        rasterizeRect(s, push.base + item.x, rect, false, false);
 }

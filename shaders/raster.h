@@ -262,8 +262,10 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // (measured: a transparent square cut off after ~30K pixels).
 // exclusive (a constant at each call): no other invocation of this dispatch
 // writes these pixels (raster.comp's kExclusiveTiles), so a plain read and
-// write take the minimum.
-void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive) {
+// write take the minimum; fresh (a constant, with exclusive): no pass has
+// written them yet either (their tiles' flags are clear, tileFresh), so the
+// key is written without reading the one before, which is empty.
+void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
     const bool peel = kTriangles == kPeelTriangles;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
@@ -321,7 +323,9 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive) {
             // default scene; raster pass 11.2 -> 9.8 for the full-screen
             // triangle, 19.6 -> 17.0 for the teapot at 3840x2160).
             uint64_t key = (uint64_t(bits) << 32) | uint64_t(tri);
-            if (exclusive) {
+            if (exclusive && fresh) {
+                visibility[index] = key; // below the empty key: z < 1
+            } else if (exclusive) {
                 if (key < visibility[index]) visibility[index] = key;
             } else {
                 atomicMin(visibility[index], key);
@@ -337,6 +341,20 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive) {
           t1 = uvec2(hi.x, uint(hi.y) - push.bandFirst) / kTileSize;
     for (uint ty = t0.y; ty <= t1.y; ++ty)
         for (uint tx = t0.x; tx <= t1.x; ++tx) tileFlags[ty * frame.size.z + tx] = 1u;
+}
+
+// Whether no pass has written a key into the pixels of the image-aligned
+// tile `tile` in this band so far: the flags of the band's tiles it reaches
+// (one, or two where the band starts inside a row of tiles) are clear. Every
+// writer flags its pixels' tiles after it writes them, so a clear flag read
+// after a barrier means none before it; a writer of this dispatch may set
+// one meanwhile, but only for pixels of other tiles than its own.
+bool tileFresh(uvec2 tile) {
+    int top = int(tile.y * kTileSize) - int(push.bandFirst);
+    int first = max(top, 0) / int(kTileSize), last = min(top + int(kTileSize), int(push.bandRows)) - 1;
+    bool fresh = true;
+    for (int row = first; row * int(kTileSize) <= last; ++row) fresh = fresh && tileFlags[uint(row) * frame.size.z + tile.x] == 0u;
+    return fresh;
 }
 
 #endif
