@@ -27,12 +27,26 @@ endfunction()
 # instance once. LeakSanitizer's exit scan of lavapipe's huge mappings costs
 # ~30 s a process, so leak checking is off here (AddressSanitizer and UBSan
 # stay on); vkshade's own leaks are checked by test_leaks.
+# OWN_CTEST test cases (a program's longest) run as ctests of their own,
+# named program.case, so that they spread over the cores; the program's ctest
+# runs the others.
 function(vkshade_gpu_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "OWN_CTEST")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE vkshade_reference GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VKSHADE_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
+  set(tests ${name})
+  if(arg_OWN_CTEST)
+    list(JOIN arg_OWN_CTEST ":" own)
+    add_test(NAME ${name} COMMAND ${name} --gtest_filter=-${own})
+    foreach(case IN LISTS arg_OWN_CTEST)
+      add_test(NAME ${name}.${case} COMMAND ${name} --gtest_filter=${case})
+      list(APPEND tests ${name}.${case})
+    endforeach()
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
+  set_tests_properties(${tests} PROPERTIES ENVIRONMENT "${VKSHADE_TEST_ENV};ASAN_OPTIONS=detect_leaks=0")
 endfunction()
 
 vkshade_test(test_scene test_scene.cpp)
@@ -49,7 +63,11 @@ vkshade_gpu_test(test_embedding test_embedding.cpp)
 vkshade_gpu_test(test_backends test_backends.cpp)
 vkshade_gpu_test(test_split test_split.cpp)
 vkshade_gpu_test(test_fast_paths test_fast_paths.cpp)
-vkshade_gpu_test(test_faults test_faults.cpp)
+# Its three allocation sweeps of the compute backend take 180-330 s each in the debug build.
+vkshade_gpu_test(test_faults test_faults.cpp
+                 OWN_CTEST Faults.EveryFailedAllocationIsReportedAndRecoverableCompute
+                           Faults.EveryFailedAllocationIsReportedAndRecoverableComputeStaging
+                           Faults.EveryFailedAllocationIsReportedAndRecoverableComputeSplit)
 # Issue 13's lighting (Blinn, spot lights, two-sided) in every renderer.
 vkshade_gpu_test(test_lighting test_lighting.cpp)
 # Issue 12's debug views (normals, depth, triangles) and the wireframe overlay.
@@ -98,8 +116,12 @@ target_compile_definitions(test_pictures PRIVATE VKSHADE_CLI_DEFAULT="$<TARGET_F
 # cmake/test.sh runs one test program per core. A fresh build tree has no
 # timings yet, so ctest would start these last, by number; their COST (about
 # their seconds in the debug build on a 2-core machine) starts the longest first.
-foreach(test_cost IN ITEMS test_faults:480 test_fast_paths:150 test_split:145 test_cli_meshes:110
-                           test_render:96 test_cli:91 test_robust:85 test_transparency:80)
+foreach(test_cost IN ITEMS test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableComputeSplit:330
+                           test_fast_paths:380
+                           test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableComputeStaging:250
+                           test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableCompute:180
+                           test_split:195 test_cli_meshes:165 test_render:96 test_cli:91 test_robust:85
+                           test_transparency:80 test_faults:60)
   string(REPLACE ":" ";" test_cost "${test_cost}")
   list(GET test_cost 0 name)
   list(GET test_cost 1 cost)
