@@ -514,7 +514,7 @@ private:
     struct RangePrograms {
         const vk::Program *setup, *clip, *raster, *rasterClipped;
         bool indirectSetup = false; // the setup dispatch comes from peelArgs_ (the peel passes)
-        bool binned = false;        // the unclipped items through bins.comp instead of `raster`
+        bool binned = false;        // the items of tiles with several go through bins.comp before `raster`
     };
 
     // Setup, clip, args and raster over range r (its batch's set bound), then
