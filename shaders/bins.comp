@@ -135,14 +135,6 @@ uvec4 recordAt(uint i) {
     return kTexelLoads ? texelFetch(binRecordsTexels, int(i)) : binRecords[i];
 }
 
-// The edge function of a -> b at the pixel centre (px, py), biased by the
-// top-left rule: raster.h's edgeRow at one pixel (the same integers).
-int64_t edgeAt(ivec2 a, ivec2 b, int64_t px, int64_t py) {
-    int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
-    bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-    return dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
-}
-
 // A word of tileItems: on lavapipe a storage-buffer load is a loop over the
 // lanes, and these are read by every invocation.
 uint tileItemsAt(uint word) {
@@ -175,7 +167,7 @@ void rasterTile() {
         ivec2 v0 = ivec2(a.xy), v1 = ivec2(a.zw), v2 = ivec2(b.xy);
         vec4 plane = vec4(uintBitsToFloat(b.zw), uintBitsToFloat(c.x), 0.0);
         vec2 origin = uintBitsToFloat(c.yz);
-        int64_t e0 = edgeAt(v0, v1, px, py), e1 = edgeAt(v1, v2, px, py), e2 = edgeAt(v2, v0, px, py);
+        int64_t e0 = edgeFunction(v0, v1, px, py), e1 = edgeFunction(v1, v2, px, py), e2 = edgeFunction(v2, v0, px, py);
         int64_t s0 = -(int64_t(v1.y) - int64_t(v0.y)) * kSubpixelOne, s1 = -(int64_t(v2.y) - int64_t(v1.y)) * kSubpixelOne,
                 s2 = -(int64_t(v0.y) - int64_t(v2.y)) * kSubpixelOne;
         // Not unrolled: the depth below is then the same expression, compiled

@@ -209,11 +209,19 @@ bool setupTriangle(uvec4 tri, out Setup s) {
     return true;
 }
 
-// Edge functions of row y at pixel x0 and their step per pixel: for each
-// edge a -> b, E(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x) must be
-// > 0, or == 0 on a top edge (dy == 0, dx > 0) or a left edge (dy < 0); the
-// bias folds that rule in, so a pixel is covered when every biased E >= 0.
-// Pixel centres are at 256 x + 128, so E steps by -256 dy per pixel.
+// The edge function of a -> b at the subpixel point p = (px, py), which
+// every edge test here and in bins.comp evaluates:
+// E(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x) must be > 0, or
+// == 0 on a top edge (dy == 0, dx > 0) or a left edge (dy < 0); the bias
+// folds that rule in, so a pixel is covered when every biased E >= 0.
+int64_t edgeFunction(ivec2 a, ivec2 b, int64_t px, int64_t py) {
+    int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
+    bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+    return dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
+}
+
+// The edge functions of row y at pixel x0 and their step per pixel: pixel
+// centres are at 256 x + 128, so E steps by -256 dy per pixel.
 struct EdgeRow {
     int64_t e[kMaxPolygon];
     int64_t step[kMaxPolygon];
@@ -226,10 +234,8 @@ EdgeRow edgeRow(Setup s, int y, int x0) {
     int n = kClipping ? s.n : 3; // see setupTriangle
     for (int k = 0; k < n; ++k) {
         ivec2 a = s.v[k], b = s.v[k + 1 == n ? 0 : k + 1];
-        int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
-        bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        r.e[k] = dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
-        r.step[k] = -dy * kSubpixelOne;
+        r.e[k] = edgeFunction(a, b, px, py);
+        r.step[k] = -(int64_t(b.y) - int64_t(a.y)) * kSubpixelOne;
     }
     return r;
 }
@@ -241,11 +247,9 @@ bool rectMayCover(Setup s, ivec4 rect) {
     int n = kClipping ? s.n : 3; // see setupTriangle
     for (int k = 0; k < n; ++k) {
         ivec2 a = s.v[k], b = s.v[k + 1 == n ? 0 : k + 1];
-        int64_t dx = int64_t(b.x) - int64_t(a.x), dy = int64_t(b.y) - int64_t(a.y);
-        bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        int64_t px = int64_t(dy < 0 ? rect.z : rect.x) * kSubpixelOne + kSubpixelOne / 2;
-        int64_t py = int64_t(dx > 0 ? rect.w : rect.y) * kSubpixelOne + kSubpixelOne / 2;
-        if (dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1) < 0) return false;
+        int64_t px = int64_t(b.y < a.y ? rect.z : rect.x) * kSubpixelOne + kSubpixelOne / 2;
+        int64_t py = int64_t(b.x > a.x ? rect.w : rect.y) * kSubpixelOne + kSubpixelOne / 2;
+        if (edgeFunction(a, b, px, py) < 0) return false;
     }
     return true;
 }
