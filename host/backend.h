@@ -171,6 +171,7 @@ struct SplitOptions {
     bool specializeModels = true; // RendererOptions::specializeModels
     bool texelLoads = true;       // RendererOptions::texelLoads
     bool binning = true;          // RendererOptions::binning
+    bool fusedShading = true;     // RendererOptions::fusedShading
     std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 

@@ -209,7 +209,7 @@ public:
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
                     record(cmd, passes, band, f.wireframe, !fastPhong, transparent, shadesPairs(frameModel(f)),
-                           rowSpans());
+                           rowSpans(), fusesShading(frameModel(f), f.wireframe, transparent));
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t peels = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -232,6 +232,7 @@ public:
         stats.shadePairs = shadesPairs(frameModel(f));
         stats.rowSpans = rowSpans();
         stats.binning = binning();
+        stats.fusedShading = fusesShading(frameModel(f), f.wireframe, transparent);
         stats.texelLoads = texelLoads();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
@@ -255,6 +256,7 @@ private:
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
         vk::Program homogeneous[2]; // the pixels the covered-tile shade pass left (kShadeHomogeneous)
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
+        vk::Program rasterFused[2]; // the raster pass shading lone tiles (fusesShading), without and with binning
     };
 
     // The shade pass over the covered tiles' covered pixels, the band filled
@@ -296,6 +298,20 @@ private:
                std::uint64_t(width_) * height_ >= std::uint64_t(kBinMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
+    // Whether the raster pass shades the lone items of fresh tiles itself
+    // (raster.comp's kFusedShading) in this frame: in the fast path, for one
+    // model whose colour needs nothing but the triangle (not the debug views
+    // or fast Phong), where nothing reads the keys after the shade pass: one
+    // setup range (a later range could cover the tile) and one band (a band
+    // may start inside a tile, whose flag then covers two image tiles), no
+    // transparency (the peel passes read the opaque keys) or wireframe.
+    bool fusesShading(std::uint32_t model, bool wireframe, bool transparency) const {
+        const bool shadedByTriangle = model == kShadingConstant || model == kShadingFlat || model == kShadingGouraud ||
+                                      model == kShadingPhong;
+        return shadeByTiles() && split_.fusedShading && shadedByTriangle && !wireframe && !transparency &&
+               ranges_.size() == 1 && bandCount() == 1;
+    }
+
     // Whether the passes read their hot inputs through the texel views
     // (texels.h): in the fast path, where every view covers its buffer
     // (maxTexelBufferElements); the reference passes read the storage buffers.
@@ -304,7 +320,7 @@ private:
     // The shade passes' interpolation mode (shade.comp's constant 12): the
     // frame's in the fast path, either (read from the frame) in the reference.
     std::uint32_t frameInterpolation(const FrameParams& f) const {
-        if (!split_.specializeModels) return 2; // shade.comp's kEitherInterpolation
+        if (!split_.specializeModels) return kEitherInterpolation;
         return f.interpolation == Interpolation::Perspective ? kInterpolationPerspective : kInterpolationScreen;
     }
 
@@ -365,6 +381,7 @@ private:
     // triangles to the peel passes (constant 8 of bindings.h).
     const ModelPasses& passesFor(std::uint32_t model, std::uint32_t lighting, std::uint32_t lightCount, bool wireframe,
                                  bool transparency, std::uint32_t interpolation, std::uint32_t positional) {
+        const bool fused = fusesShading(model, wireframe, transparency);
         const std::uint32_t t = texelLoads() ? 1u : 0u;
         ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation, positional}];
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
@@ -422,6 +439,16 @@ private:
         if (transparency && !p.layer[wireframe].pipeline)
             vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
+        // The raster pass that shades lone tiles: rasterExclusive_'s
+        // constants (or rasterBinned_'s) with the model's, the lights', the
+        // texel loads (its colour reads are per pixel) and the interpolation
+        // mode (15, 16).
+        const std::uint32_t binned = binning() ? 1u : 0u;
+        const std::uint32_t fusedSpec[] = {model, 0, storage, lighting, 0, 0, kEveryTriangle, 0, n, t, 1,
+                                           positional, binned, 1, interpolation};
+        if (fused && !p.rasterFused[binned].pipeline)
+            vk::createComputeProgram(p.rasterFused[binned], ctx_, layout_, kSpv_raster_comp, kGroupSize1D, 1,
+                                     fusedSpec);
         return p;
     }
 
@@ -611,9 +638,10 @@ private:
     // buffers; with several bands, the colour is then copied into the image.
     // startTimer: band 0 begins the timer (false when a pass before it has).
     // pairs: the shade pass is passes.shadePairs (shadesPairs); spans: the
-    // setup pass is passes.setupSpans (rowSpans).
+    // setup pass is passes.setupSpans (rowSpans); fused: the raster pass is
+    // passes.rasterFused (fusesShading).
     void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer,
-                bool transparency, bool pairs, bool spans) {
+                bool transparency, bool pairs, bool spans, bool fused) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -653,10 +681,11 @@ private:
                 vk::timerMark(timer_, cmd, "vertex");
             }
 
+            const vk::Program* raster = binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_;
+            if (fused) raster = &passes.rasterFused[binning() ? 1 : 0];
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
-                               {spans ? &passes.setupSpans : &passes.setup, &passes.clip,
-                                binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_,
+                               {spans ? &passes.setupSpans : &passes.setup, &passes.clip, raster,
                                 shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binning()},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }

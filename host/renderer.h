@@ -92,6 +92,13 @@ struct RendererOptions {
     // tile) item in one invocation with atomics where items meet (the same
     // bits).
     bool binning = true;
+    // Compute backend, with specializeModels: in a frame of one shading model
+    // (constant, flat, Gouraud or Phong) without transparency or wireframe, of
+    // one setup range and one band, a 16x16 tile that one triangle alone
+    // reaches is shaded by the raster pass as it walks it, instead of its
+    // pixels' visibility keys being stored for the shade pass; false keeps the
+    // keys (the same bits).
+    bool fusedShading = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
     std::size_t maxBandRows = 0;
@@ -135,6 +142,7 @@ struct FrameStats {
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
     bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
     bool binning = false;              // compute: large triangles' items were binned per tile (RendererOptions::binning)
+    bool fusedShading = false;         // compute: lone tiles could be shaded by the raster pass (RendererOptions::fusedShading)
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)

@@ -101,7 +101,7 @@ void scan() {
             uint y = (t / frame.size.z + push.bandFirst / kTileSize) * kTileSize, x = t % frame.size.z;
             uint top = max(y, push.bandFirst) - push.bandFirst, bottom = min(y + kTileSize, push.bandFirst + push.bandRows);
             for (uint row = top / kTileSize; row * kTileSize + push.bandFirst < bottom; ++row)
-                tileFlags[row * frame.size.z + x] = 1u;
+                tileFlags[row * frame.size.z + x] = kTileCovered;
         }
         record += c;
     }

@@ -96,6 +96,8 @@ VKSHADE_CONST(float, kFastPhongMaxSpreadDeg, 15.0);
 VKSHADE_CONST(float, kFastPhongMinCos, 0.96592583);
 VKSHADE_CONST(uint, kInterpolationScreen, 0u);
 VKSHADE_CONST(uint, kInterpolationPerspective, 1u);
+// A shade pipeline that reads the mode from the frame (the reference passes).
+VKSHADE_CONST(uint, kEitherInterpolation, 2u);
 VKSHADE_CONST(uint, kCullNone, 0u);
 VKSHADE_CONST(uint, kCullBack, 1u);
 VKSHADE_CONST(uint, kSpecularPhong, 0u); // max(R.V, 0)^n
@@ -131,7 +133,12 @@ VKSHADE_CONST(uint, kMaxUniformLights, 256u);
 // Frames with 1 to kMaxUnrolledLights lights get passes specialized to their
 // count (lights.h's kLightCount).
 VKSHADE_CONST(uint, kMaxUnrolledLights, 4u);
-VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: some triangle covers a pixel
+VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: kTile* below (0: empty so far)
+// A tile's flag: some triangle covers a pixel (its key is in the visibility
+// buffer), or the raster pass shaded the tile's pixels itself (raster.comp's
+// kFusedShading: no keys, no shade pass).
+VKSHADE_CONST(uint, kTileCovered, 1u);
+VKSHADE_CONST(uint, kTileShaded, 2u);
 VKSHADE_CONST(uint, kBindingTileList, 15u);  // uint per tile: the covered tiles' indices
 // Fast Phong (fastphong.comp): phong-fast triangles and fallbacks counted,
 // then one bit per triangle of the geometry (global index): exact Phong.

@@ -6,7 +6,6 @@
 // without clipping for the items of unclipped triangles, then with it for the
 // items the clip pass made.
 #include "texels.h"
-#include "raster.h"
 
 layout(local_size_x_id = 0) in;
 
@@ -23,6 +22,48 @@ layout(constant_id = 12) const bool kExclusiveTiles = false;
 // unclipped triangles in tiles with more than one item this setup range were
 // binned, and the binned raster pass has taken them.
 layout(constant_id = 14) const bool kBinnedTiles = false;
+// Specialization constant 15, in the fast path's raster pass of a frame of
+// one shading model that nothing reads keys from after the shade pass (one
+// setup range and band, no transparency or wireframe; the compute backend's
+// fusesShading): a lone item in a fresh tile, whose pixels no other triangle
+// of the frame reaches, shades them itself, with the shade pass's code
+// (shading.h), instead of storing their keys for the shade pass to read
+// back; its tile is flagged kTileShaded and left out of the shade pass. On
+// lavapipe a pixel's key store and fetch cost about what its constant
+// shading does: the full-screen triangle at 1920x1080, constant shading,
+// raster + shade 14.3 -> 7.9 ms.
+layout(constant_id = 15) const bool kFusedShading = false;
+// Specialization constant 16, with kFusedShading: the shade pass's constant
+// 12, the frame's interpolation mode.
+layout(constant_id = 16) const uint kShadeInterpolation = kEitherInterpolation;
+// The rest of shading.h's constants: one pixel per invocation, its
+// homogeneous interpolation (a loop no lane enters unless a pixel needs it)
+// in this pass, no overlay.
+const bool kDeferHomogeneous = false, kPair = false, kWireframe = false;
+
+#include "shading.h"
+
+// The lone item's triangle, loaded once for all its pixels.
+TriangleData gFused;
+
+// The lone item's edge crossings of scanline y (shading.h's first half),
+// once for the row's pixels, where the model interpolates.
+RowCrossings fusedRow(int y) {
+    RowCrossings row;
+    if (frameMayInterpolate()) row = rowCrossings(gFused, float(y) + 0.5);
+    return row;
+}
+
+// The colour the shade pass would give the pixel of visibility key `key`.
+vec3 fusedColor(RowCrossings row, uint64_t key, ivec2 pixel) {
+    vec3 color, unused;
+    bool homogeneous, unusedH; // false: kDeferHomogeneous is
+    shadeTriangleRow(gFused, row, true, key, key, pixel, pixel, color, unused, homogeneous, unusedH);
+    return color;
+}
+
+#define VKSHADE_FUSED_SHADING
+#include "raster.h"
 
 void main() {
     uint i = linearIndex();
@@ -45,7 +86,10 @@ void main() {
     // A lone item whose tile no pass has written to yet stores its keys without reading.
     bool fresh = exclusive && tileFresh(tile);
     // Each walk in a loop of its own, which lavapipe skips when no lane takes it.
-    for (uint once = fresh ? 1u : 0u; once > 0u; --once) rasterizeRect(s, push.base + item.x, rect, true, true);
+    for (uint once = fresh ? 1u : 0u; once > 0u; --once) {
+        if (kFusedShading && !kClipping) gFused = loadTriangle(item.x);
+        rasterizeRect(s, push.base + item.x, rect, true, true);
+    }
     for (uint once = exclusive && !fresh ? 1u : 0u; once > 0u; --once)
         rasterizeRect(s, push.base + item.x, rect, true, false);
     for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once)

@@ -269,8 +269,16 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // write take the minimum; fresh (a constant, with exclusive): no pass has
 // written them yet either (their tiles' flags are clear, tileFresh), so the
 // key is written without reading the one before, which is empty.
+// With VKSHADE_FUSED_SHADING (raster.comp's kFusedShading), a fresh
+// exclusive walk stores the pixels' colours (fusedColor) instead of their
+// keys, and flags its tile kTileShaded.
 void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
     const bool peel = kTriangles == kPeelTriangles;
+#ifdef VKSHADE_FUSED_SHADING
+    const bool shaded = kFusedShading && !kClipping && !peel && exclusive && fresh;
+#else
+    const bool shaded = false;
+#endif
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
     // The bounds of the pixels that reached the depth test: their tiles are
@@ -297,6 +305,10 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
             r = edgeRow(s, y, x0);
         }
         float dy = float(y) + 0.5 - s.depthOrigin.y;
+#ifdef VKSHADE_FUSED_SHADING
+        RowCrossings row;
+        if (shaded) row = fusedRow(y);
+#endif
         for (int x = x0; x <= x1; ++x) {
             bool inside = true;
             for (int k = 0; k < (kClipping ? s.n : 3); ++k) {
@@ -327,7 +339,11 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
             // default scene; raster pass 11.2 -> 9.8 for the full-screen
             // triangle, 19.6 -> 17.0 for the teapot at 3840x2160).
             uint64_t key = (uint64_t(bits) << 32) | uint64_t(tri);
-            if (exclusive && fresh) {
+            if (shaded) {
+#ifdef VKSHADE_FUSED_SHADING
+                colorOut[index] = vec4(fusedColor(row, key, ivec2(x, y)), 1.0);
+#endif
+            } else if (exclusive && fresh) {
                 visibility[index] = key; // below the empty key: z < 1
             } else if (exclusive) {
                 if (key < visibility[index]) visibility[index] = key;
@@ -340,11 +356,12 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
     }
     if (hi.x < 0) return;
     if (peel) peelState.found.x = 1u;
-    // Those pixels' tiles hold a triangle (every writer stores the same 1).
+    // Those pixels' tiles hold a triangle (every writer stores the same 1),
+    // or, shaded, the lone item's tile is done (the only writer there).
     uvec2 t0 = uvec2(lo.x, uint(lo.y) - push.bandFirst) / kTileSize,
           t1 = uvec2(hi.x, uint(hi.y) - push.bandFirst) / kTileSize;
     for (uint ty = t0.y; ty <= t1.y; ++ty)
-        for (uint tx = t0.x; tx <= t1.x; ++tx) tileFlags[ty * frame.size.z + tx] = 1u;
+        for (uint tx = t0.x; tx <= t1.x; ++tx) tileFlags[ty * frame.size.z + tx] = shaded ? kTileShaded : kTileCovered;
 }
 
 // Whether no pass has written a key into the pixels of the image-aligned

@@ -1,9 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Tile pass, one invocation per 16x16 tile of the band (push.count of them):
-// the tiles whose flag the setup or raster pass set (a triangle covers one of
-// their pixels) go to the tile list, over which the shade pass runs the
-// lighting; the band was filled with the background before.
+// the tiles whose flag the setup, bins or raster pass set to kTileCovered (a
+// triangle covers one of their pixels) go to the tile list, over which the
+// shade pass runs the lighting; the band was filled with the background
+// before, and the raster pass shaded the kTileShaded ones.
 #include "bindings.h"
 
 layout(local_size_x_id = 0) in;
@@ -11,5 +12,5 @@ layout(local_size_x_id = 0) in;
 void main() {
     uint i = linearIndex();
     if (i >= push.count) return;
-    if (tileFlags[i] != 0u) tileList[atomicAdd(counters.tileCount, 1u)] = i;
+    if (tileFlags[i] == kTileCovered) tileList[atomicAdd(counters.tileCount, 1u)] = i;
 }

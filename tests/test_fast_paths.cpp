@@ -190,10 +190,26 @@ MeshPart bigTriangles(bool sharedEdge) {
     return big;
 }
 
-// The fast path's bits against the reference passes' for `big` and a sphere
-// of `sphereTriangles` through the big triangle, before the backdrop, in
-// three models, whole and in `batchTriangles` batches and 40-row bands;
-// `check` sees the fast renderer after each frame.
+// `big` and a sphere of `sphereTriangles` through the big triangle, before
+// the backdrop, every object in `model`.
+struct BigScene {
+    Scene scene;
+    Geometry geometry;
+};
+BigScene bigScene(const MeshPart& big, std::size_t sphereTriangles, int width, int height, Shading model) {
+    BigScene b;
+    b.scene = basicScene(width, height, {0.0f, 0.0f, 3.0f});
+    addObject(b.scene, model);
+    addObject(b.scene, model, {0.2f, 0.5f, 0.7f});
+    b.scene.objects[1].transform.translate = {0.6f, 0.3f, -0.8f};
+    b.scene.objects[1].transform.scale = glm::vec3(0.6f);
+    b.geometry = buildGeometry(b.scene, std::vector<Mesh>{meshOf(big), meshOf(makeSphereWithTriangles(sphereTriangles))});
+    return b;
+}
+
+// The fast path's bits against the reference passes' for bigScene in three
+// models, whole and in `batchTriangles` batches and 40-row bands; `check`
+// sees the fast renderer after each frame.
 void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int width, int height,
                          std::size_t batchTriangles, const std::function<void(const Renderer&)>& check) {
     for (bool split : {false, true}) {
@@ -206,13 +222,9 @@ void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int w
         Renderer reference(o);
         for (Shading model : {Shading::Triangles, Shading::Depth, Shading::Gouraud}) {
             SCOPED_TRACE(std::string(toString(model)) + (split ? " in batches and bands" : ""));
-            Scene s = basicScene(width, height, {0.0f, 0.0f, 3.0f});
-            addObject(s, model);
-            addObject(s, model, {0.2f, 0.5f, 0.7f});
-            s.objects[1].transform.translate = {0.6f, 0.3f, -0.8f};
-            s.objects[1].transform.scale = glm::vec3(0.6f);
-            const Geometry g =
-                buildGeometry(s, std::vector<Mesh>{meshOf(big), meshOf(makeSphereWithTriangles(sphereTriangles))});
+            const BigScene b = bigScene(big, sphereTriangles, width, height, model);
+            const Scene& s = b.scene;
+            const Geometry& g = b.geometry;
             const FrameParams frame = frameFromScene(s, g);
             reference.upload(g);
             fast.upload(g);
@@ -260,6 +272,68 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
         EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame's triangles are not binned";
         EXPECT_GT(fast.stats().workItems, 200u) << "not a valuable test: few large triangles";
     });
+}
+
+// In a frame of one model (constant, flat, Gouraud, Phong), one setup range
+// and one band, the raster pass shades the lone item of a fresh tile itself
+// (raster.comp's kFusedShading) with the shade pass's code: the reference
+// bits, and the keys' (fusedShading off), in each of those models (Gouraud
+// and Phong in both interpolations), with a point and a directional light, over tiles of one
+// triangle (the backdrop, the big triangles' insides) beside tiles of
+// several (their edges, the sphere drawn in place, the items of the triangle
+// the near plane cuts), with binning (a frame of large triangles) and
+// without (one more small sphere: fewer pixels a triangle).
+TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
+    RendererOptions o;
+    o.validation = true;
+    Renderer fast(o);
+    o.fusedShading = false;
+    Renderer keys(o);
+    o.specializeModels = false;
+    Renderer reference(o);
+    for (std::size_t sphere : {48, 1200})
+        for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
+            for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+                const bool interpolates = model == Shading::Gouraud || model == Shading::Phong;
+                if (!interpolates && interpolation == Interpolation::Perspective) continue;
+                SCOPED_TRACE(std::string(toString(model)) + (sphere > 48 ? " unbinned" : " binned") +
+                             (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+                BigScene b = bigScene(bigTriangles(true), sphere, 321, 241, model);
+                b.scene.interpolation = interpolation;
+                const FrameParams frame = frameFromScene(b.scene, b.geometry);
+                for (Renderer* r : {&reference, &fast, &keys}) r->upload(b.geometry);
+                Image expected = reference.render(frame), image = fast.render(frame), unfused = keys.render(frame);
+                EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: the frame is not fused";
+                EXPECT_FALSE(keys.stats().fusedShading);
+                EXPECT_EQ(fast.stats().binning, sphere == 48);
+                EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+                EXPECT_EQ(differingPixels(unfused, expected), 0u) << "pixels that differ, fusedShading off";
+                EXPECT_EQ(countNonBackground(image, b.scene.background), image.pixels.size())
+                    << "the backdrop fills the image";
+            }
+    // In batches, one setup range each, a lone tile of the first range is
+    // covered by a later range's triangles behind it (the backdrop behind a
+    // quad): such a frame keeps its keys.
+    o.specializeModels = true;
+    o.fusedShading = true;
+    o.maxBatchTriangles = 2;
+    Renderer batched(o);
+    MeshPart quad;
+    quad.positions = {{-0.8f, -0.6f, 0.5f}, {0.8f, -0.6f, 0.5f}, {0.8f, 0.6f, 0.5f}, {-0.8f, 0.6f, 0.5f}};
+    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+    Scene s = basicScene(160, 120, {0.0f, 0.0f, 3.0f});
+    addObject(s, Shading::Constant);
+    addObject(s, Shading::Constant, {0.2f, 0.5f, 0.7f});
+    const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(quad), meshOf(bigTriangles(false))});
+    const FrameParams frame = frameFromScene(s, g);
+    reference.upload(g);
+    batched.upload(g);
+    Image expected = reference.render(frame), image = batched.render(frame);
+    EXPECT_GT(batched.stats().setupRanges, 1u);
+    EXPECT_FALSE(batched.stats().fusedShading);
+    EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes, in batches";
+    for (Renderer* r : {&reference, &fast, &keys, &batched})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
 // A tile with more than kMaxBinnedItems items keeps the raster pass's
