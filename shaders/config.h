@@ -52,8 +52,12 @@ VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 512u);
 // 1K triangles at 1920x1080 (2,100 pixels each) raster pass 14-16 -> 7.3-10.3
 // ms; at 512x512 (270 each) 2.0 -> 1.8 plus 0.3 for the bin passes; 16K
 // triangles and the teapot at 1920x1080 (mostly drawn in place) 0.3-0.5 ms
-// slower.
-VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 1024u);
+// slower. 512 rather than 1024: 16K triangles at 3840x2160 (514 pixels
+// each, a third of them cut into items, which meet in most tiles) raster
+// pass 38-40 -> 29.6-31.4 ms plus 2.1-2.3 for the bin passes, in all four
+// models; 256 would bin 1K triangles at 512x512 as well, for no gain
+// (frame 5.4-6.2 ms either way).
+VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 512u);
 // A tile with more items than this keeps the raster pass's atomics: one
 // binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
 // invocation's loops after about 65K iterations in all.

@@ -341,7 +341,8 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
 // walk 16 pixels per item, and lavapipe stops an invocation's loops after
 // about 65K iterations. The reference bits with 4,200 triangles of 1,000
 // pixels or more around the image's centre, each nearer than the last, in a
-// frame that bins (just over 1,024 pixels a triangle).
+// frame that bins (just over 1,024 pixels a triangle, and the triangles large
+// enough to be cut into items).
 TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
     const std::uint32_t count = 4200;
     MeshPart crowd;
