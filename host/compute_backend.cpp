@@ -571,8 +571,10 @@ private:
 
         // The triangles setup left for clipping (usually none: an empty dispatch).
         PassPush push = indirectPush(batch.firstTriangle, bandFirst, bandRows);
-        push.flags = flags;
+        push.flags = flags | kArgsAfterSetup;
         recordArgs(cmd, push);
+        push.flags = flags;
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.clip->pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clipArgs));
         passBarrier(cmd);
@@ -587,7 +589,7 @@ private:
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         passBarrier(cmd); // both update the visibility buffer
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.rasterClipped->pipeline);
-        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
+        vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, clippedArgs));
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "raster");
 

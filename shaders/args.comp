@@ -3,7 +3,10 @@
 // Turns the number of work items into the raster pass's indirect dispatch,
 // and the clip list's length into the clip pass's, folding workgroups into y
 // beyond the device's x limit (push.count); both passes take their row
-// stride from push.count * kGroupSize1D.
+// stride from push.count * kGroupSize1D. The clip pass appends its items
+// after the setup pass's: run after the setup pass (kArgsAfterSetup), it
+// notes where they will start, and the raster pass with clipping is
+// dispatched over those items only.
 #include "bindings.h"
 
 layout(local_size_x = 1) in;
@@ -17,8 +20,9 @@ uvec4 dispatchFor(uint invocations) {
 
 void main() {
     uint items = min(counters.workCount, frame.counts.w);
-    counters.rasterGroups = (items + kGroupSize1D - 1u) / kGroupSize1D;
+    if ((push.flags & kArgsAfterSetup) != 0u) counters.clippedFirst = counters.workCount;
     counters.rasterArgs = dispatchFor(items);
+    counters.clippedArgs = dispatchFor(items - min(counters.clippedFirst, items));
     counters.clipArgs = dispatchFor(counters.clipCount);
     // A 16x16 workgroup per covered tile (shade.comp).
     counters.shadeArgs = dispatchFor(counters.tileCount * kGroupSize1D);

@@ -202,6 +202,9 @@ VKSHADE_CONST(uint, kOpaqueTriangles, 1u);
 VKSHADE_CONST(uint, kPeelTriangles, 2u);
 // Peel pass flag: the first layer (there is no previous one to peel past).
 VKSHADE_CONST(uint, kFirstLayer, 2u);
+// Args pass flag: it runs after the setup pass, before the clip pass, whose
+// work items therefore start at the count so far (Counters::clippedFirst).
+VKSHADE_CONST(uint, kArgsAfterSetup, 4u);
 // The raster backend's set has the same numbering up to kBindingLightsTexels;
 // it leaves 6, 8-10, 12, 14, 15 and 20-23 unused (bound to a placeholder), its
 // binding 7 holds the flat stream (draw.h) and 11 the composite's output.

@@ -2,9 +2,13 @@
 #extension GL_GOOGLE_include_directive : require
 // Raster pass, one invocation per (triangle, tile) work item: the triangle's
 // covered pixels inside the tile go through the depth test. Work items name
-// the batch's local triangle. It runs twice over the list: specialized
-// without clipping for the items of unclipped triangles, then with it for the
-// items the clip pass made.
+// the batch's local triangle. It runs twice: specialized without clipping
+// over the list, for the items of unclipped triangles, then with it over the
+// items the clip pass made, which follow the setup pass's (args.comp). (On
+// lavapipe an invocation that returns at once still pays for the clipping
+// code's local arrays: over every item, with none to clip, that pass took
+// 2.8 ms of the full-screen triangle's frame at 1920x1080 and 3.8 ms of 1K
+// triangles'.)
 #include "texels.h"
 
 layout(local_size_x_id = 0) in;
@@ -66,7 +70,8 @@ vec3 fusedColor(RowCrossings row, uint64_t key, ivec2 pixel) {
 #include "raster.h"
 
 void main() {
-    uint i = linearIndex();
+    // With clipping, over the clip pass's items only: they follow the setup pass's.
+    uint i = linearIndex() + (kClipping ? counters.clippedFirst : 0u);
     if (i >= min(counters.workCount, frame.counts.w)) return;
     // The host leaves this pass's texel loads off (constant 11): it reads once
     // per work item, and the views measured no faster here.

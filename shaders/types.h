@@ -65,7 +65,7 @@ struct VertexOut {
 
 struct Counters {
     uint workCount;    // work items appended by setup (may exceed the capacity)
-    uint rasterGroups; // workgroups the raster pass needs
+    uint clippedFirst; // the first of the clip pass's work items (the setup pass's count; args.comp)
     uint clipCount;    // triangles the setup pass left to the clip pass (clipList)
     uint tileCount;    // covered tiles of the band (tileList)
     uvec4 rasterArgs;  // VkDispatchIndirectCommand for the raster pass
@@ -75,6 +75,7 @@ struct Counters {
     uvec4 homogeneousArgs; // VkDispatchIndirectCommand for that pass
     uvec4 bins;        // x: tiles with binned items this setup range (bins.comp's list)
     uvec4 binArgs;     // VkDispatchIndirectCommand for the binned raster pass, a workgroup per tile
+    uvec4 clippedArgs; // VkDispatchIndirectCommand for the raster pass over the clip pass's items
 };
 
 #ifdef __cplusplus
@@ -86,7 +87,7 @@ static_assert(sizeof(ItemGpu) == 64);
 static_assert(sizeof(VertexOut) == 48);
 static_assert(sizeof(FastPhongCounts) == 16);
 static_assert(sizeof(DrawPushGpu) == 80);
-static_assert(sizeof(Counters) == 128);
+static_assert(sizeof(Counters) == 144);
 static_assert(offsetof(Counters, tileCount) == 4 * kTileCountWord);
 static_assert(offsetof(Counters, bins) == 4 * kBinsWord);
 } // namespace vkshade::gpu
