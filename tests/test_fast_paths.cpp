@@ -282,7 +282,8 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 // triangle (the backdrop, the big triangles' insides) beside tiles of
 // several (their edges, the sphere drawn in place, the items of the triangle
 // the near plane cuts), with binning (a frame of large triangles) and
-// without (one more small sphere: fewer pixels a triangle).
+// without (one more small sphere: fewer pixels a triangle), and Phong with
+// every lighting feature and with more lights than the unrolled loop takes.
 TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
     RendererOptions o;
     o.validation = true;
@@ -311,6 +312,26 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
                 EXPECT_EQ(countNonBackground(image, b.scene.background), image.pixels.size())
                     << "the backdrop fills the image";
             }
+    // Phong with a spot light, a Blinn material and two-sided lighting, and
+    // five lights (beyond the unrolled four: the storage buffer's loop).
+    for (std::size_t lights : {3, 5}) {
+        SCOPED_TRACE(std::to_string(lights) + " lights, every lighting feature");
+        BigScene b = bigScene(bigTriangles(true), 48, 321, 241, Shading::Phong);
+        b.scene.twoSided = true;
+        Light spot;
+        spot.type = Light::Type::Spot;
+        spot.position = {0.5f, 2.0f, 2.0f};
+        spot.direction = {-0.2f, -1.0f, -1.0f};
+        spot.coneDeg = 30.0f;
+        spot.exponent = 4.0f;
+        while (b.scene.lights.size() < lights) b.scene.lights.push_back(spot);
+        FrameParams frame = frameFromScene(b.scene, b.geometry);
+        frame.materials[1].specular = Specular::Blinn;
+        for (Renderer* r : {&reference, &fast}) r->upload(b.geometry);
+        Image expected = reference.render(frame), image = fast.render(frame);
+        EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: the frame is not fused";
+        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+    }
     // In batches, one setup range each, a lone tile of the first range is
     // covered by a later range's triangles behind it (the backdrop behind a
     // quad): such a frame keeps its keys.
