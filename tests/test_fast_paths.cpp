@@ -190,6 +190,17 @@ MeshPart bigTriangles(bool sharedEdge) {
     return big;
 }
 
+// A spot light whose cone takes in part of the tests' scenes.
+Light spotLight() {
+    Light l;
+    l.type = Light::Type::Spot;
+    l.position = {0.5f, 2.0f, 2.0f};
+    l.direction = {-0.2f, -1.0f, -1.0f};
+    l.coneDeg = 30.0f;
+    l.exponent = 4.0f;
+    return l;
+}
+
 // `big` and a sphere of `sphereTriangles` through the big triangle, before
 // the backdrop, every object in `model`.
 struct BigScene {
@@ -318,13 +329,7 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
         SCOPED_TRACE(std::to_string(lights) + " lights, every lighting feature");
         BigScene b = bigScene(bigTriangles(true), 48, 321, 241, Shading::Phong);
         b.scene.twoSided = true;
-        Light spot;
-        spot.type = Light::Type::Spot;
-        spot.position = {0.5f, 2.0f, 2.0f};
-        spot.direction = {-0.2f, -1.0f, -1.0f};
-        spot.coneDeg = 30.0f;
-        spot.exponent = 4.0f;
-        while (b.scene.lights.size() < lights) b.scene.lights.push_back(spot);
+        while (b.scene.lights.size() < lights) b.scene.lights.push_back(spotLight());
         FrameParams frame = frameFromScene(b.scene, b.geometry);
         frame.materials[1].specular = Specular::Blinn;
         for (Renderer* r : {&reference, &fast}) r->upload(b.geometry);
@@ -453,15 +458,7 @@ TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
                          (twoSided ? " two-sided" : ""));
             World w = world(model, true);
             w.scene.twoSided = twoSided;
-            if (spot) {
-                Light l;
-                l.type = Light::Type::Spot;
-                l.position = {0.5f, 2.0f, 2.0f};
-                l.direction = {-0.2f, -1.0f, -1.0f};
-                l.coneDeg = 30.0f;
-                l.exponent = 4.0f;
-                w.scene.lights.push_back(l);
-            }
+            if (spot) w.scene.lights.push_back(spotLight());
             FrameParams frame = frameFromScene(w.scene, w.geometry);
             if (blinn) frame.materials[1].specular = Specular::Blinn;
             reference.upload(w.geometry);
