@@ -1078,7 +1078,7 @@ private:
         for (auto& [key, m] : passes_)
             for (vk::Program* p : {&m.vertex, &m.setup, &m.setupSpans, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                                    &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
-                                   &m.peelSetup, &m.peelClip})
+                                   &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1]})
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :
