@@ -19,6 +19,7 @@
 #include "bins.comp.h"
 #include "composite.comp.h"
 #include "raster.comp.h"
+#include "raster_fused.comp.h"
 #include "setup.comp.h"
 #include "shade.comp.h"
 #include "peelargs.comp.h"
@@ -299,7 +300,7 @@ private:
     }
 
     // Whether the raster pass shades the lone items of fresh tiles itself
-    // (raster.comp's kFusedShading) in this frame: in the fast path, for one
+    // (raster_pass.h's kFusedShading) in this frame: in the fast path, for one
     // model whose colour needs nothing but the triangle (not the debug views
     // or fast Phong), where nothing reads the keys after the shade pass: one
     // setup range (a later range could cover the tile) and one band (a band
@@ -447,7 +448,7 @@ private:
         const std::uint32_t fusedSpec[] = {model, 0, storage, lighting, 0, 0, kEveryTriangle, 0, n, t, 1,
                                            positional, binned, 1, interpolation};
         if (fused && !p.rasterFused[binned].pipeline)
-            vk::createComputeProgram(p.rasterFused[binned], ctx_, layout_, kSpv_raster_comp, kGroupSize1D, 1,
+            vk::createComputeProgram(p.rasterFused[binned], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
                                      fusedSpec);
         return p;
     }

@@ -4,6 +4,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   setup.comp
   args.comp
   raster.comp
+  raster_fused.comp
   bins.comp
   shade.comp
   facets.comp

@@ -139,7 +139,7 @@ VKSHADE_CONST(uint, kMaxUniformLights, 256u);
 VKSHADE_CONST(uint, kMaxUnrolledLights, 4u);
 VKSHADE_CONST(uint, kBindingTileFlags, 14u); // uint per 16x16 tile of the band: kTile* below (0: empty so far)
 // A tile's flag: some triangle covers a pixel (its key is in the visibility
-// buffer), or the raster pass shaded the tile's pixels itself (raster.comp's
+// buffer), or the raster pass shaded the tile's pixels itself (raster_pass.h's
 // kFusedShading: no keys, no shade pass).
 VKSHADE_CONST(uint, kTileCovered, 1u);
 VKSHADE_CONST(uint, kTileShaded, 2u);

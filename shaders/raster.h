@@ -265,11 +265,11 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // lavapipe 22.3 stops an invocation's loops after about 65K iterations in all
 // (measured: a transparent square cut off after ~30K pixels).
 // exclusive (a constant at each call): no other invocation of this dispatch
-// writes these pixels (raster.comp's kExclusiveTiles), so a plain read and
+// writes these pixels (raster_pass.h's kExclusiveTiles), so a plain read and
 // write take the minimum; fresh (a constant, with exclusive): no pass has
 // written them yet either (their tiles' flags are clear, tileFresh), so the
 // key is written without reading the one before, which is empty.
-// With VKSHADE_FUSED_SHADING (raster.comp's kFusedShading), a fresh
+// With VKSHADE_FUSED_SHADING (raster_pass.h's kFusedShading), a fresh
 // exclusive walk stores the pixels' colours (fusedColor) instead of their
 // keys, and flags its tile kTileShaded.
 void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {

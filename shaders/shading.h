@@ -1,5 +1,5 @@
 // The shading of one pixel, shared by the shade pass (shade.comp) and the
-// raster pass's fused lone tiles (raster.comp): constant and flat colours
+// raster pass's fused lone tiles (raster_fused.comp): constant and flat colours
 // are looked up, Gouraud intensities and Phong normals/positions are
 // interpolated along the two polygon edges the scanline crosses (I4, I5) and
 // then along the scanline (Ip). The debug views take the same paths
@@ -192,7 +192,7 @@ Varying pixelValue(TriangleData d, RowCrossings c, ivec2 pixel, out bool homogen
 // The colours of triangle d at pixel p0 and (kPair) p1, with their visibility
 // keys; h0, h1: the pixel is left to the homogeneous pass. rowGiven (a
 // constant at each call): `given` holds rowCrossings of p0's row, which a
-// walk along the row computes once (raster.comp's fused tiles); else they
+// walk along the row computes once (raster_pass.h's fused tiles); else they
 // are computed here.
 void shadeTriangleRow(TriangleData d, RowCrossings given, bool rowGiven, uint64_t key0, uint64_t key1, ivec2 p0,
                       ivec2 p1, out vec3 color0, out vec3 color1, out bool h0, out bool h1) {

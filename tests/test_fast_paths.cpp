@@ -287,7 +287,7 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 
 // In a frame of one model (constant, flat, Gouraud, Phong), one setup range
 // and one band, the raster pass shades the lone item of a fresh tile itself
-// (raster.comp's kFusedShading) with the shade pass's code: the reference
+// (raster_pass.h's kFusedShading) with the shade pass's code: the reference
 // bits, and the keys' (fusedShading off), in each of those models (Gouraud
 // and Phong in both interpolations), with a point and a directional light, over tiles of one
 // triangle (the backdrop, the big triangles' insides) beside tiles of
