@@ -268,13 +268,26 @@ private:
     std::uint32_t shadeGroupSize() const { return shadeByTiles() ? kTileSize : kGroupSize2D; }
     // Whether the covered-tile pass shades two pixels of a row per invocation
     // (kShadeCoveredPairs, 8x16 invocations a tile): for one model other than
-    // Phong's, in frames of large triangles. Pairs pay where the two pixels
-    // mostly show one triangle; measured on lavapipe (shade pass, Gouraud,
-    // 1920x1080): the full-screen triangle 41 -> 33 ms, 1K triangles (2,100
-    // pixels each) 13.2 -> 11.6, 256K (8 each) 14.2 -> 15.7.
+    // Phong's, in frames of large enough triangles. Pairs pay where the two
+    // pixels mostly show one triangle; measured on lavapipe (shade pass,
+    // Gouraud, 1920x1080): the full-screen triangle 41 -> 33 ms, 1K triangles
+    // (2,100 pixels each) 13.2 -> 11.6, 256K (8 each) 14.2 -> 15.7. With the
+    // texel loads, alternated runs, shade pass minima: 16K triangles at
+    // 1920x1080 (128 pixels each) constant 7.3 / 7.9 / 4.5 -> 5.5 / 5.8 / 3.6
+    // ms, flat 7.1 / 7.0 / 4.4 -> 5.4 / 5.5 / 3.6, Gouraud 11.7 / 10.9 / 7.6
+    // -> 10.4 / 7.2 / 7.3; the teapot at 3840x2160 (510 each) constant 9.3 ->
+    // 6.7, Gouraud 15.2 -> 13.6. Below 64 pixels a triangle Gouraud gains
+    // nothing (256K triangles at 3840x2160, 32 each: 30.1 / 28.6 -> 28.6 /
+    // 28.8), constant shading still does down to 16 (there 17.7 / 17.3 ->
+    // 14.5 / 13.5; 16K at 512x512, 16 each: 1.15 / 1.12 -> 0.90 / 0.86).
+    // Phong stays at one pixel: 16K at 1920x1080 13.2 -> 21-23 ms in pairs.
     bool shadesPairs(std::uint32_t model) const {
-        return shadeByTiles() && model != kFrameModelAny && model != kShadingPhong && model != kShadingPhongFast &&
-               std::uint64_t(width_) * height_ >= std::uint64_t(kPairMinPixelsPerTriangle) * geometry_.triangleCount;
+        if (!shadeByTiles() || model == kFrameModelAny || model == kShadingPhong || model == kShadingPhongFast)
+            return false;
+        const bool unlit = model == kShadingConstant || model == kShadingFlat;
+        return std::uint64_t(width_) * height_ >=
+               std::uint64_t(unlit ? kPairMinPixelsPerTriangleUnlit : kPairMinPixelsPerTriangle) *
+                   geometry_.triangleCount;
     }
 
     // Whether the setup pass cuts each row of a triangle's bounds to the span

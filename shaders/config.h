@@ -44,8 +44,10 @@ VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 64u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's
-// shadesPairs).
-VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 512u);
+// shadesPairs): Gouraud shading's, and constant and flat shading's, whose
+// second trip for a pair split between two triangles reads one colour.
+VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 64u);
+VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // Binning (bins.comp) in frames with at least this many pixels per triangle
 // (the compute backend's binning()): where tiles meet large triangles' items.
 // Measured on lavapipe (compute frame, constant shading, alternated runs):

@@ -141,6 +141,22 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
                 EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
                     << "not a valuable test: the image is mostly background";
             }
+    // Constant and flat shading take pairs down to 16 pixels a triangle
+    // (about 21 here), where many pairs are split between two triangles;
+    // Gouraud only from 64.
+    for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud}) {
+        SCOPED_TRACE(std::string(toString(model)) + ", 900 triangles");
+        const Scene s = sphereScene(161, 121, model, Interpolation::Screen);
+        const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(900))});
+        const FrameParams frame = frameFromScene(s, g);
+        reference.upload(g);
+        fast.upload(g);
+        Image expected = reference.render(frame), image = fast.render(frame);
+        EXPECT_EQ(fast.stats().shadePairs, model != Shading::Gouraud);
+        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
+            << "not a valuable test: the image is mostly background";
+    }
     for (Renderer* r : {&reference, &fast})
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
