@@ -295,8 +295,11 @@ private:
     // pixels, whose bounds are about half outside them. Measured on lavapipe
     // (setup pass, constant shading): 16K triangles at 1920x1080 (128 pixels
     // each) 13.7 -> 11.1 ms, at 3840x2160 33 -> 27; 256K at 3840x2160 (32
-    // each) 95.5 -> 93; but 256K at 1920x1080 (8 each) 28 -> 30.5 and 1M
-    // 52 -> 61: a span costs more than it saves in a row of a pixel or two.
+    // each) 91.6/81.2 -> 75.2/76.7 and 16K at 512x512 (16 each) 4.0/4.7 ->
+    // 3.8/3.7 (alternated runs); but 256K at 1920x1080 (8 each) 28 -> 30.5
+    // and 1M 52 -> 61, and again no gain with texel loads (26.6-29.3 ->
+    // 25.2-30.4; 1M at 3840x2160 122.7-125.7 -> 121.6-129.0): a span costs
+    // as much as it saves in a row of a pixel or two.
     bool rowSpans() const {
         return shadeByTiles() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;

@@ -41,7 +41,7 @@ VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 // The setup pass cuts each row to the triangle's span (kRowSpans) in frames
 // with at least this many pixels per triangle (the compute backend's
 // rowSpans).
-VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 64u);
+VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 16u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's
 // shadesPairs): Gouraud shading's, and constant and flat shading's, whose

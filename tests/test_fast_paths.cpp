@@ -164,25 +164,31 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
 // In frames of triangles of tens to hundreds of pixels the setup pass cuts
 // each row of a triangle's bounds to the span its edges allow (found in
 // float, widened): the reference passes' bits, which walk the whole bounds.
+// About 73 and 18 pixels a triangle: rows of a few pixels, and spans cut
+// down to one or none.
 TEST(FastPaths, RowSpansGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
-    for (Shading model : {Shading::Constant, Shading::Gouraud, Shading::Phong})
-        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
-            SCOPED_TRACE(std::string(toString(model)) +
-                         (interpolation == Interpolation::Screen ? " screen" : " perspective"));
-            const Scene s = sphereScene(241, 181, model, interpolation);
-            const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(600))});
-            const FrameParams frame = frameFromScene(s, g);
-            reference.upload(g);
-            fast.upload(g);
-            Image expected = reference.render(frame), image = fast.render(frame);
-            EXPECT_TRUE(fast.stats().rowSpans) << "not a valuable test: the setup pass walks whole rows";
-            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-            EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
-                << "not a valuable test: the image is mostly background";
-        }
+    for (std::size_t triangles : {600, 2400}) {
+        for (Shading model : {Shading::Constant, Shading::Gouraud, Shading::Phong})
+            for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+                SCOPED_TRACE(std::to_string(triangles) + " triangles, " + toString(model) +
+                             (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+                const Scene s = sphereScene(241, 181, model, interpolation);
+                const Geometry g =
+                    buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(triangles))});
+                const FrameParams frame = frameFromScene(s, g);
+                reference.upload(g);
+                fast.upload(g);
+                Image expected = reference.render(frame), image = fast.render(frame);
+                EXPECT_TRUE(fast.stats().rowSpans) << "not a valuable test: the setup pass walks whole rows";
+                EXPECT_EQ(differingPixels(image, expected), 0u)
+                    << "pixels that differ from the reference passes";
+                EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
+                    << "not a valuable test: the image is mostly background";
+            }
+    }
     for (Renderer* r : {&reference, &fast})
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
