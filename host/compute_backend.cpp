@@ -17,6 +17,7 @@
 
 #include "args.comp.h"
 #include "bins.comp.h"
+#include "bins_fused.comp.h"
 #include "composite.comp.h"
 #include "raster.comp.h"
 #include "raster_fused.comp.h"
@@ -209,8 +210,10 @@ public:
                     vk::timerMark(timer_, cmd, "fastphong");
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
-                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent, shadesPairs(frameModel(f)),
-                           rowSpans(), fusesShading(frameModel(f), f.wireframe, transparent));
+                    record(cmd, passes, band, f.wireframe, !fastPhong, transparent,
+                           shadesPairs(frameModel(f)), rowSpans(),
+                           fusesShading(frameModel(f), f.wireframe, transparent),
+                           shadesBinnedTiles(frameModel(f), f.wireframe, transparent));
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t peels = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -234,6 +237,7 @@ public:
         stats.rowSpans = rowSpans();
         stats.binning = binning();
         stats.fusedShading = fusesShading(frameModel(f), f.wireframe, transparent);
+        stats.fusedBinnedTiles = shadesBinnedTiles(frameModel(f), f.wireframe, transparent);
         stats.texelLoads = texelLoads();
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
@@ -258,6 +262,7 @@ private:
         vk::Program homogeneous[2]; // the pixels the covered-tile shade pass left (kShadeHomogeneous)
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
         vk::Program rasterFused[2]; // the raster pass shading lone tiles (fusesShading), without and with binning
+        vk::Program binTilesFused;  // the binned raster pass shading fresh tiles (fusesShading and binning)
     };
 
     // The shade pass over the covered tiles' covered pixels, the band filled
@@ -327,6 +332,23 @@ private:
                                       model == kShadingPhong;
         return shadeByTiles() && split_.fusedShading && shadedByTriangle && !wireframe && !transparency &&
                ranges_.size() == 1 && bandCount() == 1;
+    }
+
+    // Whether the binned raster pass shades the fresh tiles whose items are
+    // all binned (bins_fused.comp), too, in a frame whose raster pass shades
+    // lone tiles (fusesShading): for constant and flat shading, whose colour
+    // is one read per pixel. Measured on lavapipe (1K triangles, three
+    // alternated runs, frame medians): constant at 3840x2160 59.6-70.8 ->
+    // 52.2-58.1 ms, at 1920x1080 19.6-26.2 -> 16.6-19.3; flat 60.3-65.7 ->
+    // 51.0-53.7 and 18.4-25.4 -> 17.0-19.7. Gouraud and Phong shading there
+    // cost more than in the shade pass (raster + shade passes, Gouraud at
+    // 3840x2160 51-59 -> 58-68, Phong 99-113 -> 142-157): an invocation takes
+    // a row of the tile, its 16 pixels in turn. Loading a row's triangle once
+    // for its run of pixels (and Gouraud's edge crossings once) gained
+    // nothing for constant shading, lost for flat, and left Gouraud slower.
+    bool shadesBinnedTiles(std::uint32_t model, bool wireframe, bool transparency) const {
+        return binning() && fusesShading(model, wireframe, transparency) &&
+               (model == kShadingConstant || model == kShadingFlat);
     }
 
     // Whether the passes read their hot inputs through the texel views
@@ -466,6 +488,13 @@ private:
         if (fused && !p.rasterFused[binned].pipeline)
             vk::createComputeProgram(p.rasterFused[binned], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
                                      fusedSpec);
+        // The binned raster pass that shades fresh tiles: binTiles_'s
+        // constants with the same (12 is bins.comp's pass).
+        const std::uint32_t binsFusedSpec[] = {model, 0, storage, lighting,   0, 0, kEveryTriangle, 0,
+                                               n,     t, 2,       positional, 0, 1, interpolation};
+        if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
+            vk::createComputeProgram(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1,
+                                     binsFusedSpec);
         return p;
     }
 
@@ -557,8 +586,9 @@ private:
     // The passes that rasterize a setup range: the opaque ones, or a peel pass's.
     struct RangePrograms {
         const vk::Program *setup, *clip, *raster, *rasterClipped;
-        bool indirectSetup = false; // the setup dispatch comes from peelArgs_ (the peel passes)
-        bool binned = false;        // the items of tiles with several go through bins.comp before `raster`
+        bool indirectSetup = false;            // the setup dispatch comes from peelArgs_ (the peel passes)
+        const vk::Program* binTiles = nullptr; // the items of tiles with several go through bins.comp (this
+                                               // binned raster pass) before `raster`
     };
 
     // Setup, clip, args and raster over range r (its batch's set bound), then
@@ -601,7 +631,7 @@ private:
 
         // The items of unclipped triangles, then those of clipped ones (raster.comp).
         // With binning, the items of tiles with several go through bins.comp first.
-        if (p.binned) recordBins(cmd, push);
+        if (p.binTiles) recordBins(cmd, push, *p.binTiles);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.raster->pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         passBarrier(cmd); // both update the visibility buffer
@@ -627,9 +657,10 @@ private:
     }
 
     // Binning of the range's unclipped items (bins.comp): the scan of the
-    // tiles' counts, the records, a workgroup per tile with records. push:
-    // the indirect passes' (the args pass's), with the record capacity.
-    void recordBins(VkCommandBuffer cmd, PassPush push) {
+    // tiles' counts, the records, a workgroup per tile with records (the
+    // binned raster pass `tiles`). push: the indirect passes' (the args
+    // pass's), with the record capacity.
+    void recordBins(VkCommandBuffer cmd, PassPush push, const vk::Program& tiles) {
         push.first = std::uint32_t(recordCapacity_);
         vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         // Each pass's writes are visible to the indirect reads after it: the
@@ -647,7 +678,7 @@ private:
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         barrier();
         vk::timerMark(timer_, cmd, "bins");
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binTiles_[texelLoads() ? 1 : 0].pipeline);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiles.pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, binArgs));
         barrier();
     }
@@ -658,9 +689,10 @@ private:
     // startTimer: band 0 begins the timer (false when a pass before it has).
     // pairs: the shade pass is passes.shadePairs (shadesPairs); spans: the
     // setup pass is passes.setupSpans (rowSpans); fused: the raster pass is
-    // passes.rasterFused (fusesShading).
-    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe, bool startTimer,
-                bool transparency, bool pairs, bool spans, bool fused) {
+    // passes.rasterFused (fusesShading); fusedBins: the binned raster pass is
+    // passes.binTilesFused (shadesBinnedTiles).
+    void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe,
+                bool startTimer, bool transparency, bool pairs, bool spans, bool fused, bool fusedBins) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -702,10 +734,12 @@ private:
 
             const vk::Program* raster = binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_;
             if (fused) raster = &passes.rasterFused[binning() ? 1 : 0];
+            const vk::Program* binTiles = nullptr;
+            if (binning()) binTiles = fusedBins ? &passes.binTilesFused : &binTiles_[texelLoads() ? 1 : 0];
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
                                {spans ? &passes.setupSpans : &passes.setup, &passes.clip, raster,
-                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binning()},
+                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binTiles},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -1093,9 +1127,10 @@ private:
         destroyGeometry(geometry_, ctx_);
         vk::destroyTimer(timer_, ctx_);
         for (auto& [key, m] : passes_)
-            for (vk::Program* p : {&m.vertex, &m.setup, &m.setupSpans, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
-                                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
-                                   &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1]})
+            for (vk::Program* p :
+                 {&m.vertex, &m.setup, &m.setupSpans, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+                  &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
+                  &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1], &m.binTilesFused})
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :

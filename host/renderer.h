@@ -96,8 +96,9 @@ struct RendererOptions {
     // (constant, flat, Gouraud or Phong) without transparency or wireframe, of
     // one setup range and one band, a 16x16 tile that one triangle alone
     // reaches is shaded by the raster pass as it walks it, instead of its
-    // pixels' visibility keys being stored for the shade pass; false keeps the
-    // keys (the same bits).
+    // pixels' visibility keys being stored for the shade pass; so, with
+    // constant or flat shading, is a binned tile that no other pass reaches;
+    // false keeps the keys (the same bits).
     bool fusedShading = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
@@ -143,6 +144,7 @@ struct FrameStats {
     bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
     bool binning = false;              // compute: large triangles' items were binned per tile (RendererOptions::binning)
     bool fusedShading = false;         // compute: lone tiles could be shaded by the raster pass (RendererOptions::fusedShading)
+    bool fusedBinnedTiles = false;     // compute: fresh binned tiles could be shaded by the binned raster pass, too
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)

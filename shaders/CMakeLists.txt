@@ -6,6 +6,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   raster.comp
   raster_fused.comp
   bins.comp
+  bins_fused.comp
   shade.comp
   facets.comp
   fastphong.comp

@@ -35,26 +35,10 @@ layout(constant_id = 14) const bool kBinnedTiles = false;
 // pipelines carried it for nothing (a render of the default scene took
 // 4.4-5.0 s with the code apart, 6.8-8.2 with it in raster.comp).
 #ifdef VKSHADE_FUSED_SHADING
-// Specialization constant 15, in the fast path's raster pass of a frame of
-// one shading model that nothing reads keys from after the shade pass (one
-// setup range and band, no transparency or wireframe; the compute backend's
-// fusesShading): a lone item in a fresh tile, whose pixels no other triangle
-// of the frame reaches, shades them itself, with the shade pass's code
-// (shading.h), instead of storing their keys for the shade pass to read
-// back; its tile is flagged kTileShaded and left out of the shade pass. On
-// lavapipe a pixel's key store and fetch cost about what its constant
-// shading does: the full-screen triangle at 1920x1080, constant shading,
-// raster + shade 14.3 -> 7.9 ms.
-layout(constant_id = 15) const bool kFusedShading = false;
-// Specialization constant 16, with kFusedShading: the shade pass's constant
-// 12, the frame's interpolation mode.
-layout(constant_id = 16) const uint kShadeInterpolation = kEitherInterpolation;
-// The rest of shading.h's constants: one pixel per invocation, its
-// homogeneous interpolation (a loop no lane enters unless a pixel needs it)
-// in this pass, no overlay.
-const bool kDeferHomogeneous = false, kPair = false, kWireframe = false;
-
-#include "shading.h"
+// With fused.h's kFusedShading, a lone item in a fresh tile, whose pixels no
+// other triangle of the frame reaches, shades them itself (the full-screen
+// triangle at 1920x1080, constant shading: raster + shade 14.3 -> 7.9 ms).
+#include "fused.h"
 
 // The lone item's triangle, loaded once for all its pixels.
 TriangleData gFused;

@@ -309,7 +309,9 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 
 // In a frame of one model (constant, flat, Gouraud, Phong), one setup range
 // and one band, the raster pass shades the lone item of a fresh tile itself
-// (raster_pass.h's kFusedShading) with the shade pass's code: the reference
+// (raster_pass.h's kFusedShading) with the shade pass's code, and with
+// constant and flat shading the binned raster pass a fresh tile whose items
+// are all binned (not the clip pass's: bins_pass.h): the reference
 // bits, and the keys' (fusedShading off), in each of those models (Gouraud
 // and Phong in both interpolations), with a point and a directional light, over tiles of one
 // triangle (the backdrop, the big triangles' insides) beside tiles of
@@ -340,6 +342,9 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
                 EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: the frame is not fused";
                 EXPECT_FALSE(keys.stats().fusedShading);
                 EXPECT_EQ(fast.stats().binning, sphere == 48);
+                EXPECT_EQ(fast.stats().fusedBinnedTiles,
+                          sphere == 48 && (model == Shading::Constant || model == Shading::Flat));
+                EXPECT_FALSE(keys.stats().fusedBinnedTiles);
                 EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
                 EXPECT_EQ(differingPixels(unfused, expected), 0u) << "pixels that differ, fusedShading off";
                 EXPECT_EQ(countNonBackground(image, b.scene.background), image.pixels.size())

@@ -1,0 +1,237 @@
+// The binning passes' code, compiled as bins.comp and, with the shading of
+// fresh binned tiles, as bins_fused.comp.
+#ifndef VKSHADE_BINS_PASS_H
+#define VKSHADE_BINS_PASS_H
+
+// Binned rasterization of a setup range's items of unclipped triangles (the
+// fast path's opaque passes, in frames of large triangles): the raster pass
+// takes one (triangle, tile) work item per invocation, which walks the item's
+// pixels, and where several items meet in a tile they take each depth
+// minimum with an atomic (raster.h): on lavapipe a loop over the lanes, each
+// a compare-and-swap loop, about half of that pass. Here a tile with several
+// items (and at most kMaxBinnedItems) is owned by one workgroup, an
+// invocation per row of it: the invocation keeps its row's 16 nearest keys
+// over the tile's items, in any order (the minimum of the keys does not
+// depend on it), and writes each changed one once. The lanes of a SIMD
+// group are rows of one tile and take the same item at the same time. (A
+// pixel per invocation measured three times slower: on lavapipe an
+// invocation's fixed cost, its texel fetches above all, outweighs a walk.)
+// Three passes (constant 12):
+// - kBinScan, one workgroup: each binned tile's run of the record list from
+//   the items the setup and clip passes counted (tileItems), the list of
+//   those tiles with the binned raster pass's indirect dispatch, and their
+//   tiles' flags for the shade pass;
+// - kBinScatter, one invocation per work item: the triangle's setup (raster.h,
+//   the same as the raster pass's) into a record at its tile's cursor;
+// - kBinTiles, a workgroup of 16 invocations per listed tile: the depth test
+//   of the row's pixels against every record of the tile, with the raster
+//   pass's edge functions (the same integers) and depth plane (the same
+//   expression).
+// The raster pass then walks the other items: a tile's only one without
+// atomics, those of tiles with more than kMaxBinnedItems and the clip pass's
+// with them.
+// bins_fused.comp (VKSHADE_FUSED_BINS) compiles the binned raster pass with
+// fused.h's shading of a fresh tile, in a module of its own (lavapipe
+// compiles every function of a module into each of its pipelines).
+#include "texels.h"
+#ifdef VKSHADE_FUSED_BINS
+#include "fused.h"
+#endif
+#include "raster.h"
+
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+
+const uint kBinScan = 0u, kBinScatter = 1u, kBinTiles = 2u;
+layout(constant_id = 12) const uint kBinPass = kBinScan;
+
+layout(set = 0, binding = kBindingBinRecordsTexels) uniform usamplerBuffer binRecordsTexels;
+layout(set = 0, binding = kBindingTileItemsTexels) uniform usamplerBuffer tileItemsTexels;
+
+// tileItems' four arrays (config.h): counts, first records, cursors, listed tiles.
+uint countWord(uint t) { return t; }
+uint firstWord(uint t) { return tileItemCount() + t; }
+uint cursorWord(uint t) { return 2u * tileItemCount() + t; }
+uint listWord(uint i) { return 3u * tileItemCount() + i; }
+
+// The list's flag of a tile whose pixels hold no key yet.
+const uint kFreshTile = 0x80000000u;
+
+// Sets the flags of the band's tiles that the image tile of tileItems index
+// t reaches (one, or two where the band starts inside a row of tiles).
+void flagTile(uint t, uint flag) {
+    uint y = (t / frame.size.z + push.bandFirst / kTileSize) * kTileSize, x = t % frame.size.z;
+    uint top = max(y, push.bandFirst) - push.bandFirst, bottom = min(y + kTileSize, push.bandFirst + push.bandRows);
+    for (uint row = top / kTileSize; row * kTileSize + push.bandFirst < bottom; ++row)
+        tileFlags[row * frame.size.z + x] = flag;
+}
+
+// The scan: an exclusive prefix sum of the counts, a run of tiles per
+// invocation, then across the invocations in shared memory.
+const uint kScanSize = 256u; // the host's workgroup size for this pass
+shared uint sRecords[kScanSize];
+shared uint sTiles[kScanSize];
+
+// Whether a tile with c items this range has them binned: where it has more
+// than one (a lone item owns its tile's pixels: the raster pass walks it
+// without atomics) and at most kMaxBinnedItems.
+bool binnedTile(uint c) {
+    return c > 1u && c <= kMaxBinnedItems;
+}
+
+uint binnedCount(uint t) {
+    uint c = tileItems[countWord(t)];
+    return binnedTile(c) ? c : 0u;
+}
+
+void scan() {
+    uint n = tileItemCount(), lane = gl_LocalInvocationIndex, per = (n + kScanSize - 1u) / kScanSize;
+    uint begin = min(lane * per, n), end = min(begin + per, n);
+    uint records = 0u, tiles = 0u;
+    for (uint t = begin; t < end; ++t) {
+        uint c = binnedCount(t);
+        records += c;
+        tiles += c != 0u ? 1u : 0u;
+    }
+    sRecords[lane] = records;
+    sTiles[lane] = tiles;
+    barrier();
+    for (uint d = 1u; d < kScanSize; d *= 2u) { // inclusive, Hillis-Steele
+        uint r = lane >= d ? sRecords[lane - d] : 0u, k = lane >= d ? sTiles[lane - d] : 0u;
+        barrier();
+        sRecords[lane] += r;
+        sTiles[lane] += k;
+        barrier();
+    }
+    uint record = sRecords[lane] - records, slot = sTiles[lane] - tiles;
+    for (uint t = begin; t < end; ++t) {
+        uint c = binnedCount(t);
+        tileItems[firstWord(t)] = record;
+        tileItems[cursorWord(t)] = record;
+        if (c != 0u) {
+            // The top bit: no pass has written a key into the tile yet (read
+            // before its flags are set below; a flag this pass sets for a
+            // neighbour in the same tile of the band only makes it read).
+            uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
+            tileItems[listWord(slot++)] = t | (tileFresh(tile) ? kFreshTile : 0u);
+            // Its tiles of the band will hold a triangle, most likely: the
+            // shade pass takes them (and writes only the pixels with a key).
+            flagTile(t, kTileCovered);
+        }
+        record += c;
+    }
+    if (lane == kScanSize - 1u) { // a workgroup per listed tile, folded into y beyond 65535 across
+        uint listed = sTiles[lane];
+        uint x = min(listed, 65535u);
+        counters.bins.x = listed;
+        counters.binArgs = uvec4(x, x == 0u ? 1u : (listed + x - 1u) / x, 1u, 0u);
+    }
+}
+
+// push.first: the record list's capacity (records beyond it are dropped; the
+// frame then overflowed the work list, and the host renders it again).
+void scatter() {
+    uint i = linearIndex();
+    if (i >= min(counters.workCount, frame.counts.w)) return;
+    uvec2 item = work[i];
+    if ((item.y & kClippedItem) != 0u) return;
+    Setup s;
+    if (!setupTriangle(triangleAt(item.x), s)) return; // never: the setup pass made the item
+    uvec2 tile = uvec2(item.y & 0xffffu, item.y >> 16);
+    if (!binnedTile(tileItems[countWord(tileItemIndex(tile))])) return;
+    uint r = atomicAdd(tileItems[cursorWord(tileItemIndex(tile))], 1u);
+    if (r >= push.first) return;
+    binRecords[3u * r] = uvec4(s.v[0], s.v[1]);
+    binRecords[3u * r + 1u] = uvec4(s.v[2], floatBitsToUint(s.depthPlane.xy));
+    binRecords[3u * r + 2u] = uvec4(floatBitsToUint(s.depthPlane.z), floatBitsToUint(s.depthOrigin), push.base + item.x);
+}
+
+uvec4 recordAt(uint i) {
+    return kTexelLoads ? texelFetch(binRecordsTexels, int(i)) : binRecords[i];
+}
+
+// A word of tileItems: on lavapipe a storage-buffer load is a loop over the
+// lanes, and these are read by every invocation.
+uint tileItemsAt(uint word) {
+    return kTexelLoads ? texel(tileItemsTexels, word).x : tileItems[word];
+}
+
+void rasterTile() {
+    uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
+    if (group >= (kTexelLoads ? texel(countersTexels, kBinsWord).x : counters.bins.x)) return;
+    uint listed = tileItemsAt(listWord(group)), t = listed & ~kFreshTile;
+    uint first = tileItemsAt(firstWord(t)), last = min(tileItemsAt(cursorWord(t)), push.first);
+    uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
+    // This invocation's row of the tile, its pixels in the image and band.
+    int y = int(tile.y * kTileSize + gl_LocalInvocationID.x), x0 = int(tile.x * kTileSize);
+    bool rowInside = y >= int(push.bandFirst) && y < int(push.bandFirst + push.bandRows);
+    int n = rowInside ? min(int(kTileSize), int(frame.size.x) - x0) : 0;
+    uint index = rowInside ? uint(y - int(push.bandFirst)) * frame.size.x + uint(x0) : 0u;
+    // The keys so far (the setup pass's in-place triangles, the earlier
+    // ranges'), kept here over the tile's records.
+    // A fresh tile's are all empty (a loop of no trips reads none).
+    uint64_t keys[kTileSize];
+    [[dont_unroll]] for (int i = 0; i < n; ++i) keys[i] = ~0ul;
+    int reads = (listed & kFreshTile) != 0u ? 0 : n;
+    [[dont_unroll]] for (int i = 0; i < reads; ++i) keys[i] = keyAt(index + uint(i));
+    uint changed = 0u;
+    int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2, py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
+    float dy = float(y) + 0.5;
+    for (uint r = first; r < last; ++r) {
+        uvec4 a = recordAt(3u * r), b = recordAt(3u * r + 1u), c = recordAt(3u * r + 2u);
+        ivec2 v0 = ivec2(a.xy), v1 = ivec2(a.zw), v2 = ivec2(b.xy);
+        vec4 plane = vec4(uintBitsToFloat(b.zw), uintBitsToFloat(c.x), 0.0);
+        vec2 origin = uintBitsToFloat(c.yz);
+        int64_t e0 = edgeFunction(v0, v1, px, py), e1 = edgeFunction(v1, v2, px, py), e2 = edgeFunction(v2, v0, px, py);
+        int64_t s0 = -(int64_t(v1.y) - int64_t(v0.y)) * kSubpixelOne, s1 = -(int64_t(v2.y) - int64_t(v1.y)) * kSubpixelOne,
+                s2 = -(int64_t(v0.y) - int64_t(v2.y)) * kSubpixelOne;
+        // Not unrolled: the depth below is then the same expression, compiled
+        // the same way, as raster.h's rasterizeRect (the same bits).
+        [[dont_unroll]] for (int i = 0; i < n; ++i) {
+            bool covered = e0 >= 0 && e1 >= 0 && e2 >= 0;
+            e0 += s0;
+            e1 += s1;
+            e2 += s2;
+            float z = plane.x + plane.y * (float(x0 + i) + 0.5 - origin.x) + plane.z * (dy - origin.y);
+            z = max(z, 0.0);
+            uint64_t k = (uint64_t(floatBitsToUint(z)) << 32) | uint64_t(c.w);
+            if (covered && z < 1.0 && k < keys[i]) {
+                keys[i] = k;
+                changed |= 1u << i;
+            }
+        }
+    }
+#ifdef VKSHADE_FUSED_BINS
+    // A fresh tile whose items are all among its records (none of a clipped
+    // triangle's, which the clipping raster pass walks later, and none
+    // dropped) has its final keys: its pixels' colours, as the shade pass
+    // would give them, instead of the keys; its flag tells the shade pass to
+    // leave it. (The frame's passes after this one read no keys.)
+    bool shaded = kFusedShading && (listed & kFreshTile) != 0u && last - first == tileItemsAt(countWord(t));
+    for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
+        [[dont_unroll]] for (int i = 0; i < n; ++i) {
+            for (uint hit = (changed >> i) & 1u; hit > 0u; --hit) {
+                TriangleData d = loadTriangle(uint(keys[i] & 0xffffffffUL) - push.base);
+                RowCrossings unused;
+                vec3 color, unusedColor;
+                bool homogeneous, unusedH; // false: kDeferHomogeneous is
+                ivec2 pixel = ivec2(x0 + i, y);
+                shadeTriangleRow(d, unused, false, keys[i], keys[i], pixel, pixel, color, unusedColor, homogeneous,
+                                 unusedH);
+                colorOut[index + uint(i)] = vec4(color, 1.0);
+            }
+        }
+        if (gl_LocalInvocationID.x == 0u) flagTile(t, kTileShaded); // the other rows' stores are this pass's too
+    }
+    if (shaded) return;
+#endif
+    [[dont_unroll]] for (int i = 0; i < n; ++i)
+        if ((changed & (1u << i)) != 0u) visibility[index + uint(i)] = keys[i];
+}
+
+void main() {
+    if (kBinPass == kBinScan) scan();
+    if (kBinPass == kBinScatter) scatter();
+    if (kBinPass == kBinTiles) rasterTile();
+}
+
+#endif

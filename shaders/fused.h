@@ -1,0 +1,25 @@
+// The shade pass's code in the passes that resolve a tile's pixels in full
+// and may shade them at once (raster_fused.comp's lone items, bins_fused.comp's
+// binned tiles): in the fast path's frames of one shading model that nothing
+// reads keys from after the shade pass (one setup range and band, no
+// transparency or wireframe; the compute backend's fusesShading). Such a pass
+// stores the colours of a fresh tile's pixels, with shading.h's code, instead
+// of their keys for the shade pass to read back, and flags the tile
+// kTileShaded, which leaves it out of the shade pass. On lavapipe a pixel's
+// key store and fetch cost about what its constant shading does.
+#ifndef VKSHADE_FUSED_H
+#define VKSHADE_FUSED_H
+
+// Specialization constant 15: this pipeline shades the tiles it can.
+layout(constant_id = 15) const bool kFusedShading = false;
+// Specialization constant 16, with kFusedShading: the shade pass's constant
+// 12, the frame's interpolation mode.
+layout(constant_id = 16) const uint kShadeInterpolation = kEitherInterpolation;
+// The rest of shading.h's constants: one pixel per invocation, its
+// homogeneous interpolation (a loop no lane enters unless a pixel needs it)
+// in this pass, no overlay.
+const bool kDeferHomogeneous = false, kPair = false, kWireframe = false;
+
+#include "shading.h"
+
+#endif
