@@ -206,14 +206,17 @@ void rasterTile() {
     // dropped) has its final keys: its pixels' colours, as the shade pass
     // would give them, instead of the keys; its flag tells the shade pass to
     // leave it. (The frame's passes after this one read no keys.)
-    bool shaded = kFusedShading && (listed & kFreshTile) != 0u && last - first == tileItemsAt(countWord(t));
+    // (The host takes this pass for constant and flat shading, which need no
+    // homogeneous interpolation: the models that interpolate keep their keys.)
+    bool shaded = kFusedShading && !frameMayInterpolate() && (listed & kFreshTile) != 0u &&
+                  last - first == tileItemsAt(countWord(t));
     for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
         [[dont_unroll]] for (int i = 0; i < n; ++i) {
             for (uint hit = (changed >> i) & 1u; hit > 0u; --hit) {
                 TriangleData d = loadTriangle(uint(keys[i] & 0xffffffffUL) - push.base);
                 RowCrossings unused;
                 vec3 color, unusedColor;
-                bool homogeneous, unusedH; // false: kDeferHomogeneous is
+                bool homogeneous, unusedH; // false: the models taken here do not interpolate
                 ivec2 pixel = ivec2(x0 + i, y);
                 shadeTriangleRow(d, unused, false, keys[i], keys[i], pixel, pixel, color, unusedColor, homogeneous,
                                  unusedH);

@@ -15,10 +15,16 @@ layout(constant_id = 15) const bool kFusedShading = false;
 // Specialization constant 16, with kFusedShading: the shade pass's constant
 // 12, the frame's interpolation mode.
 layout(constant_id = 16) const uint kShadeInterpolation = kEitherInterpolation;
-// The rest of shading.h's constants: one pixel per invocation, its
-// homogeneous interpolation (a loop no lane enters unless a pixel needs it)
-// in this pass, no overlay.
-const bool kDeferHomogeneous = false, kPair = false, kWireframe = false;
+// The rest of shading.h's constants: one pixel per invocation, no overlay,
+// and no homogeneous interpolation: shading.h reports a pixel that needs it
+// (a scanline that misses the edges through its centre, by rounding: no
+// corner is behind the eye in these passes), and the pass leaves its tile
+// to the shade pass (raster_pass.h). The homogeneous code in the walk, in a
+// loop no lane entered, measured a quarter of the full-screen triangle's
+// raster pass with Gouraud shading (1920x1080: 15.7-16.4 -> 11.0-11.7 ms
+// without it; Phong 37.0-41.2 -> 31.4-36.1); a branch in the walk that
+// listed the pixel for the homogeneous pass instead cost as much.
+const bool kDeferHomogeneous = true, kPair = false, kWireframe = false;
 
 #include "shading.h"
 

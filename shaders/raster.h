@@ -269,16 +269,19 @@ bool rectMayCover(Setup s, ivec4 rect) {
 // write take the minimum; fresh (a constant, with exclusive): no pass has
 // written them yet either (their tiles' flags are clear, tileFresh), so the
 // key is written without reading the one before, which is empty.
-// With VKSHADE_FUSED_SHADING (raster_pass.h's kFusedShading), a fresh
-// exclusive walk stores the pixels' colours (fusedColor) instead of their
-// keys, and flags its tile kTileShaded.
-void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
+// With VKSHADE_FUSED_SHADING (raster_pass.h's kFusedShading) and fuse (a
+// constant), a fresh exclusive walk stores the pixels' colours (fusedColor)
+// instead of their keys, and flags its tile kTileShaded; it returns whether
+// a pixel needed the homogeneous interpolation, which it leaves out (its
+// colour is then wrong, and the caller walks again without fuse).
+bool rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh, bool fuse) {
     const bool peel = kTriangles == kPeelTriangles;
 #ifdef VKSHADE_FUSED_SHADING
-    const bool shaded = kFusedShading && !kClipping && !peel && exclusive && fresh;
+    const bool shaded = kFusedShading && fuse && !kClipping && !peel && exclusive && fresh;
 #else
     const bool shaded = false;
 #endif
+    bool homogeneousLeft = false;
     bool firstLayer = (push.flags & kFirstLayer) != 0u;
     uint width = frame.size.x;
     // The bounds of the pixels that reached the depth test: their tiles are
@@ -341,7 +344,9 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
             uint64_t key = (uint64_t(bits) << 32) | uint64_t(tri);
             if (shaded) {
 #ifdef VKSHADE_FUSED_SHADING
-                colorOut[index] = vec4(fusedColor(row, key, ivec2(x, y)), 1.0);
+                bool homogeneous;
+                colorOut[index] = vec4(fusedColor(row, key, ivec2(x, y), homogeneous), 1.0);
+                homogeneousLeft = homogeneousLeft || homogeneous;
 #endif
             } else if (exclusive && fresh) {
                 visibility[index] = key; // below the empty key: z < 1
@@ -354,7 +359,7 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
             hi = max(hi, ivec2(x, y));
         }
     }
-    if (hi.x < 0) return;
+    if (hi.x < 0) return false;
     if (peel) peelState.found.x = 1u;
     // Those pixels' tiles hold a triangle (every writer stores the same 1),
     // or, shaded, the lone item's tile is done (the only writer there).
@@ -362,6 +367,7 @@ void rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh) {
           t1 = uvec2(hi.x, uint(hi.y) - push.bandFirst) / kTileSize;
     for (uint ty = t0.y; ty <= t1.y; ++ty)
         for (uint tx = t0.x; tx <= t1.x; ++tx) tileFlags[ty * frame.size.z + tx] = shaded ? kTileShaded : kTileCovered;
+    return homogeneousLeft;
 }
 
 // Whether no pass has written a key into the pixels of the image-aligned

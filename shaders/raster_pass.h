@@ -51,10 +51,11 @@ RowCrossings fusedRow(int y) {
     return row;
 }
 
-// The colour the shade pass would give the pixel of visibility key `key`.
-vec3 fusedColor(RowCrossings row, uint64_t key, ivec2 pixel) {
+// The colour the shade pass would give the pixel of visibility key `key`
+// (homogeneous: it needs the homogeneous pass instead).
+vec3 fusedColor(RowCrossings row, uint64_t key, ivec2 pixel, out bool homogeneous) {
     vec3 color, unused;
-    bool homogeneous, unusedH; // false: kDeferHomogeneous is
+    bool unusedH;
     shadeTriangleRow(gFused, row, true, key, key, pixel, pixel, color, unused, homogeneous, unusedH);
     return color;
 }
@@ -91,12 +92,17 @@ void main() {
 #ifdef VKSHADE_FUSED_SHADING
         if (kFusedShading && !kClipping) gFused = loadTriangle(item.x);
 #endif
-        rasterizeRect(s, push.base + item.x, rect, true, true);
+        // A shaded walk that met a pixel needing the homogeneous
+        // interpolation (rare) walks again storing keys, and its tile goes
+        // to the shade pass after all.
+        bool again = rasterizeRect(s, push.base + item.x, rect, true, true, true);
+        for (uint redo = again ? 1u : 0u; redo > 0u; --redo)
+            rasterizeRect(s, push.base + item.x, rect, true, true, false);
     }
     for (uint once = exclusive && !fresh ? 1u : 0u; once > 0u; --once)
-        rasterizeRect(s, push.base + item.x, rect, true, false);
+        rasterizeRect(s, push.base + item.x, rect, true, false, false);
     for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once)
-        rasterizeRect(s, push.base + item.x, rect, false, false);
+        rasterizeRect(s, push.base + item.x, rect, false, false, false);
 }
 
 #endif

@@ -37,7 +37,7 @@ void setupOne(uint t) {
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
     if (extent.x * extent.y <= kSmallTrianglePixels) {
-        rasterizeRect(s, push.base + t, s.bounds, false, false);
+        rasterizeRect(s, push.base + t, s.bounds, false, false, false);
         return;
     }
     // The tiles of the bounds that the triangle reaches (about half of a

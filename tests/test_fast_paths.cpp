@@ -389,6 +389,60 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
         for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
 }
 
+// The world point of the plane z = 0 that the scene's camera puts at window
+// position (x, y), from the float matrices the vertex pass uses.
+glm::vec3 atWindow(const Scene& s, double x, double y) {
+    const glm::mat4 vp = projectionMatrix(s.camera, s.width, s.height) * viewMatrix(s.camera);
+    auto window = [&](double X, double Y) {
+        const glm::dvec4 c = glm::dmat4(vp) * glm::dvec4(X, Y, 0.0, 1.0);
+        return glm::dvec2((c.x / c.w + 1.0) * 0.5 * s.width, (c.y / c.w + 1.0) * 0.5 * s.height);
+    };
+    const glm::dvec2 o = window(0.0, 0.0), dx = window(1.0, 0.0) - o, dy = window(0.0, 1.0) - o;
+    const glm::dvec2 w = glm::inverse(glm::dmat2(dx, dy)) * (glm::dvec2(x, y) - o);
+    return {float(w.x), float(w.y), 0.0f};
+}
+
+// A pixel whose scanline meets none of its triangle's edges in float, though
+// the snapped triangle covers its centre: the top edge of a large triangle
+// 1/1000 pixel below the centres of row 40 (snapped onto them, a top edge:
+// covered). A fused walk of its lone tiles needs the homogeneous
+// interpolation there, which it lacks: it walks the tile again storing keys
+// and leaves it to the shade pass (raster_pass.h). The reference bits, with
+// the row drawn, lit by a point light near the triangle (the corners'
+// intensities differ).
+TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Gouraud, Shading::Phong})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+            SCOPED_TRACE(std::string(toString(model)) +
+                         (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+            Scene s = basicScene(160, 120, {0.0f, 0.0f, 3.0f});
+            s.interpolation = interpolation;
+            s.lights.front().position = {0.3f, -0.2f, 0.6f};
+            addObject(s, model);
+            MeshPart part;
+            part.positions = {atWindow(s, 20.3, 40.501), atWindow(s, 80.2, 110.3), atWindow(s, 140.7, 40.501)};
+            part.triangles = {{0, 1, 2}}; // counter-clockwise seen from the eye: lit
+            const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(part)});
+            const FrameParams frame = frameFromScene(s, g);
+            reference.upload(g);
+            fast.upload(g);
+            Image expected = reference.render(frame), image = fast.render(frame);
+            EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: the frame is not fused";
+            std::size_t row = 0;
+            for (int x = 0; x < s.width; ++x) {
+                const glm::vec4& p = image.pixels[std::size_t(40 * s.width + x)];
+                row += glm::vec3(p) != s.background;
+            }
+            EXPECT_GT(row, 100u) << "not a valuable test: row 40 is not drawn";
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        }
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // A tile with more than kMaxBinnedItems items keeps the raster pass's
 // atomics (bins.comp's binnedTile): an invocation of the binned pass would
 // walk 16 pixels per item, and lavapipe stops an invocation's loops after
