@@ -25,6 +25,21 @@ std::size_t differingPixels(const Image& a, const Image& b) {
     return differ;
 }
 
+// Scene s over geometry g from renderers a and b (the reference, then the
+// path under test): {a's image, b's image}.
+struct Renders {
+    Image expected, image;
+};
+Renders renderBoth(Renderer& a, Renderer& b, const Scene& s, const Geometry& g) {
+    const FrameParams frame = frameFromScene(s, g);
+    a.upload(g);
+    b.upload(g);
+    Renders r;
+    r.expected = a.render(frame);
+    r.image = b.render(frame);
+    return r;
+}
+
 // A compute renderer that runs the reference passes (every model, every
 // lighting feature, every pixel shaded).
 std::unique_ptr<Renderer> referenceRenderer() {
@@ -90,10 +105,7 @@ TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
             s.interpolation = interpolation;
             addObject(s, model);
             const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(behind)});
-            const FrameParams frame = frameFromScene(s, g);
-            reference.upload(g);
-            fast.upload(g);
-            Image expected = reference.render(frame), image = fast.render(frame);
+            auto [expected, image] = renderBoth(reference, fast, s, g);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
             EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test";
             // Two triangles: the pixel pairs, for the models that take them.
@@ -132,10 +144,7 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
                 Scene s = sphereScene(161, 121, model, interpolation);
                 s.wireframe = wireframe;
                 const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(24))});
-                const FrameParams frame = frameFromScene(s, g);
-                reference.upload(g);
-                fast.upload(g);
-                Image expected = reference.render(frame), image = fast.render(frame);
+                auto [expected, image] = renderBoth(reference, fast, s, g);
                 EXPECT_TRUE(fast.stats().shadePairs) << "not a valuable test: one pixel per invocation";
                 EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
                 EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
@@ -148,10 +157,7 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
         SCOPED_TRACE(std::string(toString(model)) + ", 900 triangles");
         const Scene s = sphereScene(161, 121, model, Interpolation::Screen);
         const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(900))});
-        const FrameParams frame = frameFromScene(s, g);
-        reference.upload(g);
-        fast.upload(g);
-        Image expected = reference.render(frame), image = fast.render(frame);
+        auto [expected, image] = renderBoth(reference, fast, s, g);
         EXPECT_EQ(fast.stats().shadePairs, model != Shading::Gouraud);
         EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
         EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
@@ -178,10 +184,7 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
                 const Scene s = sphereScene(241, 181, model, interpolation);
                 const Geometry g =
                     buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(triangles))});
-                const FrameParams frame = frameFromScene(s, g);
-                reference.upload(g);
-                fast.upload(g);
-                Image expected = reference.render(frame), image = fast.render(frame);
+                auto [expected, image] = renderBoth(reference, fast, s, g);
                 EXPECT_TRUE(fast.stats().rowSpans) << "not a valuable test: the setup pass walks whole rows";
                 EXPECT_EQ(differingPixels(image, expected), 0u)
                     << "pixels that differ from the reference passes";
@@ -258,10 +261,7 @@ void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int w
             const BigScene b = bigScene(big, sphereTriangles, width, height, model);
             const Scene& s = b.scene;
             const Geometry& g = b.geometry;
-            const FrameParams frame = frameFromScene(s, g);
-            reference.upload(g);
-            fast.upload(g);
-            Image expected = reference.render(frame), image = fast.render(frame);
+            auto [expected, image] = renderBoth(reference, fast, s, g);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
             EXPECT_EQ(countNonBackground(image, s.background), image.pixels.size()) << "the backdrop fills the image";
             EXPECT_FALSE(reference.stats().binning);
@@ -378,10 +378,7 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
     addObject(s, Shading::Constant);
     addObject(s, Shading::Constant, {0.2f, 0.5f, 0.7f});
     const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(quad), meshOf(bigTriangles(false))});
-    const FrameParams frame = frameFromScene(s, g);
-    reference.upload(g);
-    batched.upload(g);
-    Image expected = reference.render(frame), image = batched.render(frame);
+    auto [expected, image] = renderBoth(reference, batched, s, g);
     EXPECT_GT(batched.stats().setupRanges, 1u);
     EXPECT_FALSE(batched.stats().fusedShading);
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes, in batches";
@@ -426,10 +423,7 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
             part.positions = {atWindow(s, 20.3, 40.501), atWindow(s, 80.2, 110.3), atWindow(s, 140.7, 40.501)};
             part.triangles = {{0, 1, 2}}; // counter-clockwise seen from the eye: lit
             const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(part)});
-            const FrameParams frame = frameFromScene(s, g);
-            reference.upload(g);
-            fast.upload(g);
-            Image expected = reference.render(frame), image = fast.render(frame);
+            auto [expected, image] = renderBoth(reference, fast, s, g);
             EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: the frame is not fused";
             std::size_t row = 0;
             for (int x = 0; x < s.width; ++x) {
@@ -469,10 +463,7 @@ TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
     Scene s = basicScene(2112, 2112, {0.0f, 0.0f, 3.0f});
     addObject(s, Shading::Triangles);
     const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(crowd)});
-    const FrameParams frame = frameFromScene(s, g);
-    reference.upload(g);
-    fast.upload(g);
-    Image expected = reference.render(frame), image = fast.render(frame);
+    auto [expected, image] = renderBoth(reference, fast, s, g);
     EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
     EXPECT_GT(fast.stats().workItems, std::size_t(count) * 4) << "not a valuable test: small triangles";
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
@@ -493,10 +484,7 @@ TEST(FastPaths, TexelLoadsGiveTheStorageBufferBits) {
     Renderer storage(o);
     Renderer& texels = rendererFor(Backend::Compute);
     auto check = [&](const Scene& scene, const Geometry& g) {
-        const FrameParams frame = frameFromScene(scene, g);
-        storage.upload(g);
-        texels.upload(g);
-        Image expected = storage.render(frame), image = texels.render(frame);
+        auto [expected, image] = renderBoth(storage, texels, scene, g);
         EXPECT_FALSE(storage.stats().texelLoads);
         EXPECT_TRUE(texels.stats().texelLoads) << "not a valuable test: the passes read the storage buffers";
         EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the storage-buffer reads";
