@@ -303,7 +303,7 @@ private:
     // each) 91.6/81.2 -> 75.2/76.7 and 16K at 512x512 (16 each) 4.0/4.7 ->
     // 3.8/3.7 (alternated runs); but 256K at 1920x1080 (8 each) 28 -> 30.5
     // and 1M 52 -> 61, and again no gain with texel loads (26.6-29.3 ->
-    // 25.2-30.4; 1M at 3840x2160 122.7-125.7 -> 121.6-129.0): a span costs
+    // 25.2-30.4; 1M at 3840x2160 122.7-125.7 -> 122.1-129.0): a span costs
     // as much as it saves in a row of a pixel or two.
     bool rowSpans() const {
         return shadeByTiles() &&
