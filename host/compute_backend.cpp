@@ -304,7 +304,10 @@ private:
     // 3.8/3.7 (alternated runs); but 256K at 1920x1080 (8 each) 28 -> 30.5
     // and 1M 52 -> 61, and again no gain with texel loads (26.6-29.3 ->
     // 25.2-30.4; 1M at 3840x2160 122.7-125.7 -> 122.1-129.0): a span costs
-    // as much as it saves in a row of a pixel or two.
+    // as much as it saves in a row of a pixel or two. Those spans reached a
+    // pixel or two beyond the edges each way; since they end at the edges
+    // (kSpanSlack), 8 pixels a triangle gains too (kRowSpanMinPixelsPerTriangle),
+    // and 256K triangles at 3840x2160 101-125 -> 90-94 ms.
     bool rowSpans() const {
         return shadeByTiles() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;

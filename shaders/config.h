@@ -40,8 +40,11 @@ VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 // The setup pass cuts each row to the triangle's span (kRowSpans) in frames
 // with at least this many pixels per triangle (the compute backend's
-// rowSpans).
-VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 16u);
+// rowSpans). 4 rather than 16 since the spans are tight (raster.h's
+// kSpanSlack): 256K triangles at 1920x1080 (8 pixels each), setup pass
+// 25.9-32.5 -> 21.9-26.2 ms; at 2 pixels a triangle (1M at 1920x1080) no
+// gain (55.4-58.4 -> 51.8-59.5), a row there holding a pixel or two.
+VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's
 // shadesPairs): Gouraud shading's, and constant and flat shading's, whose

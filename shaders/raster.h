@@ -220,6 +220,10 @@ int64_t edgeFunction(ivec2 a, ivec2 b, int64_t px, int64_t py) {
     return dx * (py - int64_t(a.y)) - dy * (px - int64_t(a.x)) - (topLeft ? 0 : 1);
 }
 
+// How far (in pixels) rasterizeRect's float row spans reach beyond their
+// quotients each way: 30 times their error bound.
+const float kSpanSlack = 1.0 / 64.0;
+
 // The edge functions of row y at pixel x0 and their step per pixel: pixel
 // centres are at 256 x + 128, so E steps by -256 dy per pixel.
 struct EdgeRow {
@@ -291,16 +295,24 @@ bool rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh, bo
         EdgeRow r = edgeRow(s, y, rect.x);
         int x0 = rect.x, x1 = rect.z;
         if (kRowSpans) {
-            // The row's span: where each edge function changes sign, found in
-            // float and widened by a pixel each way (its error is under half a
-            // pixel within the guard band); the exact tests below decide.
+            // The row's span: the pixels i = x - rect.x where each edge
+            // function e + i st stays >= 0, i >= -e / st (st > 0) or
+            // i <= e / -st (st < 0), found in float and widened by
+            // kSpanSlack; the exact tests below decide. The quotient matters
+            // only where it lies in the rect, |i| <= 1025 (setup's bounds
+            // hold at most kSmallTrianglePixels pixels, a tile 16 a side),
+            // and its float error there is under 1025 * 3.5 * 2^-23 (two
+            // roundings and a division within 2.5 ulp), below 1/2000 pixel.
+            // (Spans widened by a pixel beyond the rounded quotient each way
+            // walked at least 40% more pixels than were covered, by a model
+            // of the benchmark's 16K-triangle sphere at 1920x1080.)
             // lavapipe runs the pixel loop as long as its busiest lane, so it
             // pays for the widest span of the SIMD group, not of the bounds.
             float a = float(rect.x), b = float(rect.z);
             for (int k = 0; k < (kClipping ? s.n : 3); ++k) {
                 float e = float(r.e[k]), st = float(r.step[k]);
-                if (st > 0.0) a = max(a, float(rect.x) + floor(-e / st) - 1.0);
-                else if (st < 0.0) b = min(b, float(rect.x) + ceil(e / -st) + 1.0);
+                if (st > 0.0) a = max(a, float(rect.x) + ceil(-e / st - kSpanSlack));
+                else if (st < 0.0) b = min(b, float(rect.x) + floor(e / -st + kSpanSlack));
                 else if (e < 0.0) b = a - 1.0;
             }
             x0 = int(clamp(a, float(rect.x), float(rect.z + 1)));
