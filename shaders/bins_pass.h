@@ -167,12 +167,19 @@ void rasterTile() {
     int n = rowInside ? min(int(kTileSize), int(frame.size.x) - x0) : 0;
     uint index = rowInside ? uint(y - int(push.bandFirst)) * frame.size.x + uint(x0) : 0u;
     // The keys so far (the setup pass's in-place triangles, the earlier
-    // ranges'), kept here over the tile's records.
-    // A fresh tile's are all empty (a loop of no trips reads none).
+    // ranges'), kept here over the tile's records; a fresh tile's are all
+    // empty. Every loop over them is unrolled, so that each index is a
+    // constant and the array lives in registers: one loop with a variable
+    // index puts it in memory, which lavapipe reaches lane by lane (binned
+    // pass at 16K triangles and 3840x2160, alternated runs: Phong 24 ->
+    // 10.6-17 ms, constant with its shading here 23-32 -> 16-22; 1K
+    // triangles, Gouraud 12.6-16.4 -> 11.1-11.2). A pixel past the image's
+    // right edge (i >= n) is never covered, so never changed.
     uint64_t keys[kTileSize];
-    [[dont_unroll]] for (int i = 0; i < n; ++i) keys[i] = ~0ul;
+    [[unroll]] for (int i = 0; i < int(kTileSize); ++i) keys[i] = ~0ul;
     int reads = (listed & kFreshTile) != 0u ? 0 : n;
-    [[dont_unroll]] for (int i = 0; i < reads; ++i) keys[i] = keyAt(index + uint(i));
+    [[unroll]] for (int i = 0; i < int(kTileSize); ++i)
+        if (i < reads) keys[i] = keyAt(index + uint(i));
     uint changed = 0u;
     int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2, py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
     float dy = float(y) + 0.5;
@@ -184,10 +191,10 @@ void rasterTile() {
         int64_t e0 = edgeFunction(v0, v1, px, py), e1 = edgeFunction(v1, v2, px, py), e2 = edgeFunction(v2, v0, px, py);
         int64_t s0 = -(int64_t(v1.y) - int64_t(v0.y)) * kSubpixelOne, s1 = -(int64_t(v2.y) - int64_t(v1.y)) * kSubpixelOne,
                 s2 = -(int64_t(v0.y) - int64_t(v2.y)) * kSubpixelOne;
-        // Not unrolled: the depth below is then the same expression, compiled
-        // the same way, as raster.h's rasterizeRect (the same bits).
-        [[dont_unroll]] for (int i = 0; i < n; ++i) {
-            bool covered = e0 >= 0 && e1 >= 0 && e2 >= 0;
+        // The depth below is the same expression as raster.h's rasterizeRect
+        // (the same bits: test_fast_paths' BinnedTilesGiveTheReferenceBits).
+        [[unroll]] for (int i = 0; i < int(kTileSize); ++i) {
+            bool covered = e0 >= 0 && e1 >= 0 && e2 >= 0 && i < n;
             e0 += s0;
             e1 += s1;
             e2 += s2;
@@ -211,8 +218,10 @@ void rasterTile() {
     bool shaded = kFusedShading && !frameMayInterpolate() && (listed & kFreshTile) != 0u &&
                   last - first == tileItemsAt(countWord(t));
     for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
-        [[dont_unroll]] for (int i = 0; i < n; ++i) {
-            for (uint hit = (changed >> i) & 1u; hit > 0u; --hit) {
+        // An if, not a loop of one trip around the shading: NIR unrolls no
+        // loop that holds another.
+        [[unroll]] for (int i = 0; i < int(kTileSize); ++i) {
+            if (((changed >> i) & 1u) != 0u) {
                 TriangleData d = loadTriangle(uint(keys[i] & 0xffffffffUL) - push.base);
                 RowCrossings unused;
                 vec3 color, unusedColor;
@@ -227,7 +236,7 @@ void rasterTile() {
     }
     if (shaded) return;
 #endif
-    [[dont_unroll]] for (int i = 0; i < n; ++i)
+    [[unroll]] for (int i = 0; i < int(kTileSize); ++i)
         if ((changed & (1u << i)) != 0u) visibility[index + uint(i)] = keys[i];
 }
 
