@@ -684,6 +684,7 @@ private:
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiles.pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, binArgs));
         barrier();
+        vk::timerMark(timer_, cmd, "binned");
     }
 
     // One band of the image (all of it unless it exceeds one storage buffer):
