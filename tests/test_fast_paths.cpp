@@ -399,6 +399,44 @@ glm::vec3 atWindow(const Scene& s, double x, double y) {
     return {float(w.x), float(w.y), 0.0f};
 }
 
+// Row spans end where the float quotient of an edge function says, widened
+// by raster.h's kSpanSlack; centres exactly on a left edge are covered and
+// must stay inside the span. Slivers four pixels wide over every row, each
+// with a vertical left edge through the centres of a column and its ends
+// 40,000 pixels above and below the image, so that the setup pass draws them
+// in place (their bounds in the image hold 905 pixels) with edge functions
+// of 40 bits, the reference bits. (A span ending 1/100 pixel short of the
+// quotient leaves those columns out; the float error that the slack covers
+// is far smaller, and no exact geometry provokes it from world coordinates.)
+TEST(FastPaths, RowSpansKeepTheCentresOnFarReachingEdges) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    Scene s = basicScene(241, 181, {0.0f, 0.0f, 3.0f});
+    addObject(s, Shading::Constant);
+    MeshPart slivers;
+    const int count = 9;
+    for (int k = 0; k < count; ++k) {
+        const double x = 10.5 + 25.0 * k, far = 40000.0 + 1237.0 * k;
+        const auto first = std::uint32_t(slivers.positions.size());
+        slivers.positions.insert(slivers.positions.end(), {atWindow(s, x, -far), atWindow(s, x, 181.0 + far * 0.7),
+                                                           atWindow(s, x + 4.3, 90.4 + k)});
+        slivers.triangles.push_back({first, first + 1, first + 2});
+    }
+    const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(slivers)});
+    auto [expected, image] = renderBoth(reference, fast, s, g);
+    EXPECT_TRUE(fast.stats().rowSpans) << "not a valuable test: the setup pass walks whole rows";
+    for (int k = 0; k < count; ++k) {
+        std::size_t drawn = 0;
+        for (int y = 0; y < s.height; ++y)
+            drawn += glm::vec3(expected.pixels[std::size_t(y * s.width + 10 + 25 * k)]) != s.background;
+        EXPECT_EQ(drawn, std::size_t(s.height)) << "not a valuable test: sliver " << k << "'s left column is not drawn";
+    }
+    EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+    for (Renderer* r : {&reference, &fast})
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // A pixel whose scanline meets none of its triangle's edges in float, though
 // the snapped triangle covers its centre: the top edge of a large triangle
 // 1/1000 pixel below the centres of row 40 (snapped onto them, a top edge:
