@@ -188,15 +188,19 @@ struct Runner {
 };
 
 BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames) {
+    // One image for every frame, as a program that renders a stream of
+    // frames keeps it: the wall time is the frame's and the readback's, not
+    // the first touch of a fresh allocation's pages.
+    Image image;
     for (int i = 0; i < warmup; ++i)
-        r.render(frame); // pipelines compile at first use; buffers grow
+        r.render(frame, image); // pipelines compile at first use; buffers grow
     std::vector<double> wall;
     std::vector<double> gpuFrame;
     std::vector<std::pair<std::string, std::vector<double>>> passes; // in first-seen order
     BenchPoint p;
     for (int i = 0; i < frames; ++i) {
         auto start = std::chrono::steady_clock::now();
-        r.render(frame);
+        r.render(frame, image);
         auto end = std::chrono::steady_clock::now();
         wall.push_back(std::chrono::duration<double, std::milli>(end - start).count());
         const FrameStats& stats = r.stats();

@@ -176,20 +176,24 @@ void Renderer::upload(const Geometry& geometry) {
 }
 
 Image Renderer::render(const FrameParams& frame) {
-    impl_->checkFrame(frame);
     Image out;
+    render(frame, out);
+    return out;
+}
+
+void Renderer::render(const FrameParams& frame, Image& out) {
+    impl_->checkFrame(frame);
     impl_->stats = {};
     translate([&] {
         if (impl_->copyPending) VK_CHECK(vkQueueWaitIdle(impl_->ctx.queue));
         impl_->copyPending = false;
         const vk::Buffer& color = impl_->backend->renderToDevice(frame, impl_->stats);
+        out.pixels.resize(std::size_t(frame.width) * frame.height);
         out.width = frame.width;
         out.height = frame.height;
-        out.pixels.resize(std::size_t(frame.width) * frame.height);
         vk::readBuffer(impl_->ctx, impl_->commandPool(), color, out.pixels.data(),
                        out.pixels.size() * sizeof(glm::vec4));
     });
-    return out;
 }
 
 void Renderer::renderToBuffer(const FrameParams& frame, VkBuffer dst, VkDeviceSize offset, const FrameSync& sync) {

@@ -180,6 +180,12 @@ public:
     // frame is impossible (size beyond the device's limits or memory budget).
     Image render(const FrameParams& frame);
 
+    // The same frame read back into `out`, reusing its pixels' storage: no
+    // allocation once out holds a frame of this size, which for a stream of
+    // frames saves the first touch of fresh memory (at 3840x2160, 133 MB a
+    // frame). When it throws, out keeps its size and its pixels are unspecified.
+    void render(const FrameParams& frame, Image& out);
+
     // Renders one frame into the application's buffer: width * height pixels
     // of linear RGBA float32 (16 bytes each, row 0 first) from byte `offset`.
     // dst needs VK_BUFFER_USAGE_TRANSFER_DST_BIT. Returns once the copy into

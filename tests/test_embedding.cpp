@@ -177,6 +177,41 @@ TEST_P(App, RendersIntoTheApplicationsBufferWithAFence) {
     vkFreeMemory(device, memory, nullptr);
 }
 
+// A stream of frames read back into one image: the same pixels as a fresh
+// image each time, in the same storage while the size stays (a smaller size
+// too, which the storage holds), the image's size following the frame's.
+TEST_P(App, ReadsFramesBackIntoTheCallersImage) {
+    RendererOptions options;
+    options.backend = GetParam();
+    options.external = ExternalDevice{instance, physical, device, 0, 0};
+    Renderer renderer(options);
+    Scene scene = embeddedScene();
+    Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeTorus(0.8f, 0.3f, 24, 12))});
+    renderer.upload(geometry);
+    Image out;
+    const glm::vec4* storage = nullptr;
+    for (int frame = 0; frame < 3; ++frame) {
+        SCOPED_TRACE("frame " + std::to_string(frame));
+        scene.camera.eye = {0.4f * float(frame), 0.5f, 3.0f};
+        if (frame == 2) {
+            scene.width = kW / 2;
+            scene.height = kH / 2;
+        }
+        const FrameParams params = frameFromScene(scene, geometry);
+        renderer.render(params, out);
+        const Image expected = renderer.render(params);
+        EXPECT_EQ(out.width, scene.width);
+        EXPECT_EQ(out.height, scene.height);
+        ASSERT_EQ(out.pixels.size(), expected.pixels.size());
+        EXPECT_EQ(std::memcmp(out.pixels.data(), expected.pixels.data(), out.pixels.size() * sizeof(glm::vec4)), 0);
+        EXPECT_GT(countNonBackground(out, scene.background), 100u);
+        if (frame > 0) {
+            EXPECT_EQ(out.pixels.data(), storage) << "the image's storage was replaced";
+        }
+        storage = out.pixels.data();
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, App, ::testing::Values(Backend::Compute, Backend::Raster),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
