@@ -183,7 +183,8 @@ public:
     // The same frame read back into `out`, reusing its pixels' storage: no
     // allocation once out holds a frame of this size, which for a stream of
     // frames saves the first touch of fresh memory (at 3840x2160, 133 MB a
-    // frame). When it throws, out keeps its size and its pixels are unspecified.
+    // frame). When it throws, out holds no frame (its size and pixels are
+    // unspecified), and stays an Image to render into again.
     void render(const FrameParams& frame, Image& out);
 
     // Renders one frame into the application's buffer: width * height pixels
