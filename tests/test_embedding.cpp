@@ -14,7 +14,16 @@ namespace vkshade::test {
 namespace {
 
 // Every test runs with both backends: an application may embed either.
-class App : public AppDevice, public ::testing::WithParamInterface<Backend> {};
+class App : public AppDevice, public ::testing::WithParamInterface<Backend> {
+protected:
+    // The options of a renderer on the application's device, with the test's backend.
+    RendererOptions lentDevice() const {
+        RendererOptions options;
+        options.backend = GetParam();
+        options.external = ExternalDevice{instance, physical, device, 0, 0};
+        return options;
+    }
+};
 
 constexpr int kW = 96, kH = 72;
 
@@ -22,6 +31,10 @@ Scene embeddedScene() {
     Scene s = basicScene(kW, kH, {0.0f, 0.5f, 3.0f});
     addObject(s, Shading::Phong);
     return s;
+}
+
+Geometry torusGeometry(const Scene& scene) {
+    return buildGeometry(scene, std::vector<Mesh>{meshOf(makeTorus(0.8f, 0.3f, 24, 12))});
 }
 
 TEST_P(App, RendersFramesIntoTheApplicationsImage) {
@@ -69,10 +82,7 @@ TEST_P(App, RendersFramesIntoTheApplicationsImage) {
     APP_CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
 
     {
-        RendererOptions options;
-        options.backend = GetParam();
-        options.external = ExternalDevice{instance, physical, device, 0, 0};
-        Renderer renderer(options);
+        Renderer renderer(lentDevice());
         Scene scene = embeddedScene();
         Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeSphere(1.0f, 16, 32))});
         renderer.upload(geometry);
@@ -154,12 +164,9 @@ TEST_P(App, RendersIntoTheApplicationsBufferWithAFence) {
     VkFence fence;
     APP_CHECK(vkCreateFence(device, &fi, nullptr, &fence));
     {
-        RendererOptions options;
-        options.backend = GetParam();
-        options.external = ExternalDevice{instance, physical, device, 0, 0};
-        Renderer renderer(options);
+        Renderer renderer(lentDevice());
         Scene scene = embeddedScene();
-        Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeTorus(0.8f, 0.3f, 24, 12))});
+        Geometry geometry = torusGeometry(scene);
         renderer.upload(geometry);
         FrameParams params = frameFromScene(scene, geometry);
         FrameSync sync;
@@ -181,12 +188,9 @@ TEST_P(App, RendersIntoTheApplicationsBufferWithAFence) {
 // image each time, in the same storage while the size stays (a smaller size
 // too, which the storage holds), the image's size following the frame's.
 TEST_P(App, ReadsFramesBackIntoTheCallersImage) {
-    RendererOptions options;
-    options.backend = GetParam();
-    options.external = ExternalDevice{instance, physical, device, 0, 0};
-    Renderer renderer(options);
+    Renderer renderer(lentDevice());
     Scene scene = embeddedScene();
-    Geometry geometry = buildGeometry(scene, std::vector<Mesh>{meshOf(makeTorus(0.8f, 0.3f, 24, 12))});
+    Geometry geometry = torusGeometry(scene);
     renderer.upload(geometry);
     Image out;
     const glm::vec4* storage = nullptr;
