@@ -189,8 +189,9 @@ struct Runner {
 
 BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames) {
     // One image for every frame, as a program that renders a stream of
-    // frames keeps it: the wall time is the frame's and the readback's, not
-    // the first touch of a fresh allocation's pages.
+    // frames keeps it: after the first frame (a warm-up one, unless there
+    // are none) the wall time is the frame's and the readback's, not the
+    // first touch of a fresh allocation's pages.
     Image image;
     for (int i = 0; i < warmup; ++i)
         r.render(frame, image); // pipelines compile at first use; buffers grow

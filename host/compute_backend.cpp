@@ -306,8 +306,9 @@ private:
     // 25.2-30.4; 1M at 3840x2160 122.7-125.7 -> 122.1-129.0): a span costs
     // as much as it saves in a row of a pixel or two. Those spans reached a
     // pixel or two beyond the edges each way; since they end at the edges
-    // (kSpanSlack), 8 pixels a triangle gains too (kRowSpanMinPixelsPerTriangle),
-    // and 256K triangles at 3840x2160 101-125 -> 90-94 ms.
+    // (kSpanSlack), 256K triangles at 3840x2160 take 90-94 ms, not 101-125,
+    // and spans pay at 8 pixels a triangle too (from 4 on:
+    // kRowSpanMinPixelsPerTriangle).
     bool rowSpans() const {
         return shadeByTiles() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;

@@ -180,11 +180,13 @@ public:
     // frame is impossible (size beyond the device's limits or memory budget).
     Image render(const FrameParams& frame);
 
-    // The same frame read back into `out`, reusing its pixels' storage: no
-    // allocation once out holds a frame of this size, which for a stream of
-    // frames saves the first touch of fresh memory (at 3840x2160, 133 MB a
-    // frame). When it throws, out holds no frame (its size and pixels are
-    // unspecified), and stays an Image to render into again.
+    // The same frame read back into `out`, reusing its pixels' storage: out
+    // is not reallocated once it holds a frame of this size, which for a
+    // stream of frames saves the first touch of fresh memory (at 3840x2160,
+    // 133 MB a frame). (A device whose memory the host cannot map, unlike
+    // lavapipe's, still stages each readback through a buffer of its own.)
+    // When it throws, out's contents are unspecified, with pixels.size() ==
+    // width * height still.
     void render(const FrameParams& frame, Image& out);
 
     // Renders one frame into the application's buffer: width * height pixels

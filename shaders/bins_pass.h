@@ -191,8 +191,13 @@ void rasterTile() {
         int64_t e0 = edgeFunction(v0, v1, px, py), e1 = edgeFunction(v1, v2, px, py), e2 = edgeFunction(v2, v0, px, py);
         int64_t s0 = -(int64_t(v1.y) - int64_t(v0.y)) * kSubpixelOne, s1 = -(int64_t(v2.y) - int64_t(v1.y)) * kSubpixelOne,
                 s2 = -(int64_t(v0.y) - int64_t(v2.y)) * kSubpixelOne;
-        // The depth below is the same expression as raster.h's rasterizeRect
-        // (the same bits: test_fast_paths' BinnedTilesGiveTheReferenceBits).
+        // The depth below is the same expression as raster.h's rasterizeRect,
+        // the same bits on lavapipe (test_fast_paths'
+        // BinnedTilesGiveTheReferenceBits), which fuses no multiply-add.
+        // Unrolled, plane.z * (dy - origin.y) is one product for the 16
+        // pixels: a driver that fuses multiply-adds where a product has one
+        // use could round this pass's depth and the walk's apart (those
+        // tests would show it there).
         [[unroll]] for (int i = 0; i < int(kTileSize); ++i) {
             bool covered = e0 >= 0 && e1 >= 0 && e2 >= 0 && i < n;
             e0 += s0;

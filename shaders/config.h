@@ -43,7 +43,8 @@ VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 // rowSpans). 4 rather than 16 since the spans are tight (raster.h's
 // kSpanSlack): 256K triangles at 1920x1080 (8 pixels each), setup pass
 // 25.9-32.5 -> 21.9-26.2 ms; at 2 pixels a triangle (1M at 1920x1080) no
-// gain (55.4-58.4 -> 51.8-59.5), a row there holding a pixel or two.
+// gain (55.4-58.4 -> 51.8-59.5), a row there holding a pixel or two. (No
+// sweep point lies between 2 and 8 pixels a triangle: 4 is the middle.)
 VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's

@@ -221,7 +221,7 @@ int64_t edgeFunction(ivec2 a, ivec2 b, int64_t px, int64_t py) {
 }
 
 // How far (in pixels) rasterizeRect's float row spans reach beyond their
-// quotients each way: 30 times their error bound.
+// quotients each way: over 20 times their error bound.
 const float kSpanSlack = 1.0 / 64.0;
 
 // The edge functions of row y at pixel x0 and their step per pixel: pixel
@@ -299,10 +299,14 @@ bool rasterizeRect(Setup s, uint tri, ivec4 rect, bool exclusive, bool fresh, bo
             // function e + i st stays >= 0, i >= -e / st (st > 0) or
             // i <= e / -st (st < 0), found in float and widened by
             // kSpanSlack; the exact tests below decide. The quotient matters
-            // only where it lies in the rect, |i| <= 1025 (setup's bounds
-            // hold at most kSmallTrianglePixels pixels, a tile 16 a side),
-            // and its float error there is under 1025 * 3.5 * 2^-23 (two
-            // roundings and a division within 2.5 ulp), below 1/2000 pixel.
+            // only where it lies in the rect, |i| <= 1025 (only the setup
+            // pass cuts spans, and its bounds hold at most
+            // kSmallTrianglePixels pixels), and its float error there is
+            // under 1025 * 4.5 * 2^-23 (two conversions to float within an
+            // ulp each, Vulkan leaving their rounding open, and a division
+            // within 2.5 ulp), plus the slack's own rounding: below 7e-4
+            // pixel. A pixel whose quotient is a whole number (its edge
+            // function exactly 0) stays inside.
             // (Spans widened by a pixel beyond the rounded quotient each way
             // walked at least 40% more pixels than were covered, by a model
             // of the benchmark's 16K-triangle sphere at 1920x1080.)
