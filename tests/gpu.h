@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -51,12 +52,19 @@ inline Renderer& rendererFor(Backend backend) {
     return *r;
 }
 
+// Fails the test on any validation message these renderers have had since
+// they were last asked.
+inline void expectNoValidationMessages(std::initializer_list<Renderer*> renderers) {
+    for (Renderer* r : renderers)
+        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+}
+
 // Renders on the GPU and fails the test on any validation message.
 inline Image renderGpu(const Scene& scene, const Geometry& geometry, Backend backend = Backend::Compute) {
     Renderer& r = rendererFor(backend);
     r.upload(geometry);
     Image image = r.render(frameFromScene(scene, geometry));
-    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&r});
     return image;
 }
 

@@ -23,9 +23,8 @@ void expectAgreement(const Image& a, const Image& b, const char* what) {
     EXPECT_TRUE(cmp.agrees) << what << ": " << cmp.report;
 }
 
-void expectNoValidationMessages() {
-    for (Backend b : {Backend::Compute, Backend::Raster})
-        for (const std::string& m : rendererFor(b).takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+void expectNoValidationMessagesFromEitherBackend() {
+    expectNoValidationMessages({&rendererFor(Backend::Compute), &rendererFor(Backend::Raster)});
 }
 
 // Each view, and the wireframe over every model, in both backends and the
@@ -122,7 +121,7 @@ TEST(DebugViews, TrianglesViewDoesNotDependOnBatching) {
             Renderer batched(o);
             batched.upload(w.geometry);
             Image split = batched.render(frameFromScene(w.scene, w.geometry));
-            for (const std::string& m : batched.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+            expectNoValidationMessages({&batched});
             EXPECT_GT(batched.stats().batches, 5u);
             Image whole = renderGpu(w.scene, w.geometry, b);
             ASSERT_EQ(split.pixels.size(), whole.pixels.size());
@@ -185,7 +184,7 @@ TEST(Wireframe, DrawsTheEdgesAndLeavesTheRestAlone) {
         EXPECT_GT(changed, 150u) << "the overlay should draw the three edges";
         EXPECT_LT(changed, 700u) << "the overlay should draw the three edges only";
     }
-    expectNoValidationMessages();
+    expectNoValidationMessagesFromEitherBackend();
 }
 
 } // namespace

@@ -82,8 +82,7 @@ TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
     fast.upload(w.geometry);
     const FrameParams frame = frameFromScene(w.scene, w.geometry);
     EXPECT_EQ(differingPixels(fast.render(frame), reference.render(frame)), 0u);
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // Triangles with a corner behind the eye have no window-space corners: the
@@ -111,8 +110,7 @@ TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
             // Two triangles: the pixel pairs, for the models that take them.
             EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud || model == Shading::Normals);
         }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // One sphere close to the eye, the image's size and the frame's model and
@@ -163,8 +161,7 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
         EXPECT_GT(countNonBackground(image, s.background), image.pixels.size() / 4)
             << "not a valuable test: the image is mostly background";
     }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // In frames of triangles of tens to hundreds of pixels the setup pass cuts
@@ -192,8 +189,7 @@ TEST(FastPaths, RowSpansGiveTheReferenceBits) {
                     << "not a valuable test: the image is mostly background";
             }
     }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // The big triangles of the two tests below: a backdrop filling the image,
@@ -271,8 +267,7 @@ void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int w
             }
             check(fast);
         }
-        for (Renderer* r : {&reference, &fast})
-            for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        expectNoValidationMessages({&reference, &fast});
     }
 }
 
@@ -382,8 +377,7 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
     EXPECT_GT(batched.stats().setupRanges, 1u);
     EXPECT_FALSE(batched.stats().fusedShading);
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes, in batches";
-    for (Renderer* r : {&reference, &fast, &keys, &batched})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast, &keys, &batched});
 }
 
 // The world point of the plane z = 0 that the scene's camera puts at window
@@ -433,8 +427,7 @@ TEST(FastPaths, RowSpansKeepTheCentresOnFarReachingEdges) {
         EXPECT_EQ(drawn, std::size_t(s.height)) << "not a valuable test: sliver " << k << "'s left column is not drawn";
     }
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // A pixel whose scanline meets none of its triangle's edges in float, though
@@ -471,8 +464,7 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
             EXPECT_GT(row, 100u) << "not a valuable test: row 40 is not drawn";
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
         }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // A tile with more than kMaxBinnedItems items keeps the raster pass's
@@ -506,8 +498,7 @@ TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
     EXPECT_GT(fast.stats().workItems, std::size_t(count) * 4) << "not a valuable test: small triangles";
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
     EXPECT_GT(countNonBackground(image, s.background), 4000u) << "not a valuable test: the crowd covers little";
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // The passes read their inputs through texel views of the storage buffers
@@ -547,8 +538,7 @@ TEST(FastPaths, TexelLoadsGiveTheStorageBufferBits) {
         check(s, buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(24))}));
         EXPECT_TRUE(texels.stats().shadePairs) << "not a valuable test: one pixel per invocation";
     }
-    for (Renderer* r : {&storage, &texels})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&storage, &texels});
 }
 
 // The lighting features a frame uses (a spot light, a Blinn material,
@@ -573,8 +563,7 @@ TEST(FastPaths, LightingFeatureSpecializationsGiveTheReferenceBits) {
             Image expected = reference.render(frame), image = fast.render(frame);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
         }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // Frames of 1 to kMaxUnrolledLights lights run passes specialized to their
@@ -605,8 +594,7 @@ TEST(FastPaths, LightCountSpecializationsGiveTheReferenceBits) {
             EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
                 << "not a valuable test: the image is mostly background";
         }
-    for (Renderer* r : {&reference, &fast})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference, &fast});
 }
 
 // 300 dim point lights, beyond the kMaxUniformLights (256) that the raster

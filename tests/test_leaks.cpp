@@ -39,7 +39,7 @@ TEST(Leaks, HundredFramesReuploadNothing) {
         EXPECT_EQ(renderer.geometryBytesUploaded(), geometry);
         // A frame sends its uniforms, draw items and lights: a few hundred bytes, not geometry.
         EXPECT_LT(perFrameMax, 1024u);
-        for (const std::string& m : renderer.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        expectNoValidationMessages({&renderer});
     }
 }
 

@@ -185,7 +185,7 @@ TEST(Sizes, MillionTrianglesIn1080pEveryModel) {
     std::size_t previous = 0;
     for (Shading s : kModels) {
         Image img = r.render(frameFromScene(scene, g, s));
-        for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        expectNoValidationMessages({&r});
         // 8,160 tiles at 1080p: a setup range holds at most 2^32 / 8160 = 526,344
         // triangles (the 32-bit work counter cannot wrap), so this frame runs two.
         EXPECT_EQ(r.stats().setupRanges, 2u);

@@ -69,14 +69,14 @@ TEST_P(Split, SameBitsAsOneBatch) {
     whole.upload(w.geometry);
     Image expected = whole.render(frame);
     EXPECT_EQ(whole.stats().batches, 1u);
-    for (const std::string& m : whole.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&whole});
 
     static std::map<Backend, std::unique_ptr<Renderer>> split;
     if (!split[c.backend]) split[c.backend] = splitRenderer(c.backend);
     Renderer& r = *split[c.backend];
     r.upload(w.geometry);
     Image image = r.render(frame);
-    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&r});
     const FrameStats& stats = r.stats();
     const std::size_t triangles = w.geometry.triangles.size();
     EXPECT_EQ(stats.batches, (triangles + kBatchTriangles - 1) / kBatchTriangles);
@@ -134,8 +134,7 @@ TEST(SplitBands, SameBitsAsOneBand) {
             << "the banded image differs from the whole one";
         EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4);
     }
-    for (Renderer* r : {&banded, &whole})
-        for (const std::string& m : r->takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&banded, &whole});
 }
 
 // The compute backend's per-pixel buffers are storage buffers: an image whose
@@ -154,7 +153,7 @@ TEST(SplitLimits, ImageBeyondOneStorageBufferRendersInBands) {
         Renderer& r = rendererFor(b);
         r.upload(g);
         images[b] = r.render(f);
-        for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        expectNoValidationMessages({&r});
         if (b == Backend::Compute && r.stats().bands == 1 && r.deviceName().find("llvmpipe") == std::string::npos)
             GTEST_SKIP() << r.deviceName() << " binds the whole colour buffer";
         if (b == Backend::Compute) {
@@ -178,7 +177,7 @@ TEST(SplitLimits, ImageBeyondOneStorageBufferRendersInBands) {
     Image small = r.render(frameFromScene(s, g));
     EXPECT_EQ(r.stats().bands, 1u);
     EXPECT_GT(countNonBackground(small, s.background), 500u);
-    for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&r});
 }
 
 // A mesh beyond what one storage buffer holds on this device (lavapipe: 128
@@ -194,7 +193,7 @@ TEST(SplitLimits, MeshBeyondOneStorageBufferRendersInBatches) {
         Renderer& r = rendererFor(b);
         r.upload(g);
         images[b] = r.render(frameFromScene(scene, g));
-        for (const std::string& m : r.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+        expectNoValidationMessages({&r});
         // lavapipe binds at most 128 MiB per storage buffer; other devices may hold it whole.
         if (r.stats().batches == 1 && r.deviceName().find("llvmpipe") == std::string::npos)
             GTEST_SKIP() << r.deviceName() << " holds the mesh in one batch";

@@ -186,7 +186,7 @@ TEST(Transparency, FastPathGivesTheReferencePassesBits) {
         EXPECT_EQ(std::memcmp(image.pixels.data(), expected.pixels.data(), image.pixels.size() * sizeof(glm::vec4)), 0)
             << (nearCut ? "near cut" : "outside");
     }
-    for (const std::string& m : reference.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&reference});
 }
 
 // An image rendered in bands of rows (the compute backend's path for images
@@ -203,7 +203,7 @@ TEST(Transparency, BandsGiveTheSameBits) {
     Image whole = renderGpu(w.scene, w.geometry, Backend::Compute);
     ASSERT_EQ(image.pixels.size(), whole.pixels.size());
     EXPECT_EQ(std::memcmp(image.pixels.data(), whole.pixels.data(), image.pixels.size() * sizeof(glm::vec4)), 0);
-    for (const std::string& m : banded.takeValidationMessages()) ADD_FAILURE() << "validation " << m;
+    expectNoValidationMessages({&banded});
 }
 
 } // namespace
