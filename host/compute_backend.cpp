@@ -256,6 +256,7 @@ private:
     struct ModelPasses {
         vk::Program vertex, setup, clip;
         vk::Program setupSpans; // the setup pass cutting rows to spans (kRowSpans, rowSpans)
+        vk::Program setupItems; // the setup pass drawing no triangle in place (kItemsOnly, binning)
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
         vk::Program shadePairs[2]; // the same, two pixels per invocation (kShadeCoveredPairs)
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
@@ -314,10 +315,11 @@ private:
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
-    // Whether the opaque items of unclipped triangles are binned per tile
-    // (bins.comp) where tiles have several, instead of walked one per
-    // invocation with atomics: in the fast path, for frames of large
-    // triangles (config.h's kBinMinPixelsPerTriangle).
+    // Whether every opaque triangle is cut into work items (setup.comp's
+    // kItemsOnly) and the items of unclipped triangles are binned per tile
+    // (bins.comp) where tiles have several, instead of drawn in the setup
+    // pass or walked one per invocation with atomics: in the fast path, for
+    // frames of large triangles (config.h's kBinMinPixelsPerTriangle).
     // (A lone triangle's items have a tile each: nothing to bin.)
     bool binning() const {
         return shadeByTiles() && split_.binning && geometry_.triangleCount > 1 &&
@@ -431,10 +433,12 @@ private:
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
         // shade.comp's, unused here).
-        // 13: the unrolled lights that are point or spot lights (lights.h).
+        // 12: setup.comp's kItemsOnly; 13: the unrolled lights that are point
+        // or spot lights (lights.h).
         const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n, t, 0, positional};
         const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 0, positional}; // the setup pass proper
         const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n, t, 0, positional};
+        const std::uint32_t itemsOnly[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 1, positional};
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         if (transparency && !p.peelSetup.pipeline)
@@ -461,6 +465,8 @@ private:
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (rowSpans() && !p.setupSpans.pipeline)
             vk::createComputeProgram(p.setupSpans, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spans);
+        if (binning() && !p.setupItems.pipeline)
+            vk::createComputeProgram(p.setupItems, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, itemsOnly);
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
@@ -634,7 +640,8 @@ private:
         vk::timerMark(timer_, cmd, "args");
 
         // The items of unclipped triangles, then those of clipped ones (raster.comp).
-        // With binning, the items of tiles with several go through bins.comp first.
+        // With binning, the items of tiles with several go through bins.comp
+        // first, and the raster pass takes the others only.
         if (p.binTiles) recordBins(cmd, push, *p.binTiles);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.raster->pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
@@ -661,9 +668,11 @@ private:
     }
 
     // Binning of the range's unclipped items (bins.comp): the scan of the
-    // tiles' counts, the records, a workgroup per tile with records (the
-    // binned raster pass `tiles`). push: the indirect passes' (the args
-    // pass's), with the record capacity.
+    // tiles' counts, the records and the list of unbinned items, the raster
+    // pass's dispatch over that list (args.comp), a workgroup per tile with
+    // records (the binned raster pass `tiles`). push: the indirect passes'
+    // (the args pass's); the raster pass after this one gets it with the
+    // record capacity.
     void recordBins(VkCommandBuffer cmd, PassPush push, const vk::Program& tiles) {
         push.first = std::uint32_t(recordCapacity_);
         vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
@@ -681,6 +690,10 @@ private:
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binScatter_.pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         barrier();
+        PassPush args = push;
+        args.flags |= kArgsAfterBins;
+        recordArgs(cmd, args);
+        vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         vk::timerMark(timer_, cmd, "bins");
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiles.pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, binArgs));
@@ -743,7 +756,8 @@ private:
             if (binning()) binTiles = fusedBins ? &passes.binTilesFused : &binTiles_[texelLoads() ? 1 : 0];
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
-                               {spans ? &passes.setupSpans : &passes.setup, &passes.clip, raster,
+                               {binning() ? &passes.setupItems : spans ? &passes.setupSpans : &passes.setup,
+                                &passes.clip, raster,
                                 shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binTiles},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
@@ -1133,7 +1147,7 @@ private:
         vk::destroyTimer(timer_, ctx_);
         for (auto& [key, m] : passes_)
             for (vk::Program* p :
-                 {&m.vertex, &m.setup, &m.setupSpans, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+                 {&m.vertex, &m.setup, &m.setupSpans, &m.setupItems, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
                   &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1], &m.binTilesFused})
                 vk::destroyProgram(*p, ctx_);

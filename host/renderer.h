@@ -86,11 +86,12 @@ struct RendererOptions {
     // false, from the storage buffers (the same bits; on lavapipe a texel
     // fetch costs a fraction of a storage-buffer load).
     bool texelLoads = true;
-    // Compute backend, with specializeModels: the raster work of large
-    // triangles binned per 16x16 tile, a workgroup per tile keeping each
-    // pixel's nearest triangle in a register; false walks each (triangle,
-    // tile) item in one invocation with atomics where items meet (the same
-    // bits).
+    // Compute backend, with specializeModels: in frames of large triangles
+    // (at least 32 pixels each), the raster work of every triangle binned per
+    // 16x16 tile, a workgroup per tile keeping each pixel's nearest triangle
+    // in a register; false draws small triangles in the setup pass and walks
+    // each (triangle, tile) item of a large one in one invocation, with
+    // atomics where they meet (the same bits).
     bool binning = true;
     // Compute backend, with specializeModels: in a frame of one shading model
     // (constant, flat, Gouraud or Phong) without transparency or wireframe, of
@@ -142,7 +143,7 @@ struct FrameStats {
     std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
     bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
-    bool binning = false;              // compute: large triangles' items were binned per tile (RendererOptions::binning)
+    bool binning = false;              // compute: the triangles' items were binned per tile (RendererOptions::binning)
     bool fusedShading = false;         // compute: lone tiles could be shaded by the raster pass (RendererOptions::fusedShading)
     bool fusedBinnedTiles = false;     // compute: fresh binned tiles could be shaded by the binned raster pass, too
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)

@@ -6,7 +6,9 @@
 // stride from push.count * kGroupSize1D. The clip pass appends its items
 // after the setup pass's: run after the setup pass (kArgsAfterSetup), it
 // notes where they will start, and the raster pass with clipping is
-// dispatched over those items only.
+// dispatched over those items only. Run after binning's scatter
+// (kArgsAfterBins, push.first the record capacity), the raster pass without
+// clipping is dispatched over the items it left unbinned.
 #include "bindings.h"
 
 layout(local_size_x = 1) in;
@@ -21,7 +23,8 @@ uvec4 dispatchFor(uint invocations) {
 void main() {
     uint items = min(counters.workCount, frame.counts.w);
     if ((push.flags & kArgsAfterSetup) != 0u) counters.clippedFirst = counters.workCount;
-    counters.rasterArgs = dispatchFor(items);
+    bool afterBins = (push.flags & kArgsAfterBins) != 0u;
+    counters.rasterArgs = dispatchFor(afterBins ? min(counters.bins.y, push.first) : items);
     counters.clippedArgs = dispatchFor(items - min(counters.clippedFirst, items));
     counters.clipArgs = dispatchFor(counters.clipCount);
     // A 16x16 workgroup per covered tile (shade.comp).

@@ -46,6 +46,17 @@ layout(set = 0, binding = kBindingPeelArgs, std430) buffer PeelArgs { uvec4 peel
 layout(set = 0, binding = kBindingHomogeneous, std430) buffer HomogeneousList { uint homogeneousList[]; };
 layout(set = 0, binding = kBindingTileItems, std430) buffer TileItems { uint tileItems[]; };
 layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecords { uvec4 binRecords[]; };
+// The same buffer as 32-bit words: its last words, from the end, list the
+// unbinned items of unclipped triangles (bins.comp's scatter; the raster
+// pass with binning takes those only). A range's records and that list fit
+// together: each item is one or the other, and a frame with more items than
+// the buffer has records renders again with room (the host's refit).
+layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecordWords { uint binRecordWords[]; };
+
+// The word of binRecordWords that holds entry j of the unbinned items' list.
+uint unbinnedItemWord(uint j) {
+    return uint(binRecordWords.length()) - 1u - j;
+}
 #include "lights.h" // specialization constant 4
 
 layout(push_constant) uniform Push {

@@ -123,21 +123,31 @@ void scan() {
         uint listed = sTiles[lane];
         uint x = min(listed, 65535u);
         counters.bins.x = listed;
+        counters.bins.y = 0u; // the scatter's list of unbinned items
         counters.binArgs = uvec4(x, x == 0u ? 1u : (listed + x - 1u) / x, 1u, 0u);
     }
 }
 
 // push.first: the record list's capacity (records beyond it are dropped; the
-// frame then overflowed the work list, and the host renders it again).
+// frame then overflowed the work list, and the host renders it again). An
+// item of an unclipped triangle that is not binned goes to the list of those
+// (bindings.h's unbinnedItemWord), which the raster pass then takes: that
+// pass's pipelines have a fixed cost per invocation, paid by the binned items
+// too when it ran over the whole work list (the default scene at 3840x2160
+// with every triangle binned: 52,516 items, 9,657 of them unbinned).
 void scatter() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
     uvec2 item = work[i];
     if ((item.y & kClippedItem) != 0u) return;
+    uvec2 tile = uvec2(item.y & 0xffffu, item.y >> 16);
+    if (!binnedTile(tileItems[countWord(tileItemIndex(tile))])) {
+        uint j = atomicAdd(counters.bins.y, 1u);
+        if (j < push.first) binRecordWords[unbinnedItemWord(j)] = i;
+        return;
+    }
     Setup s;
     if (!setupTriangle(triangleAt(item.x), s)) return; // never: the setup pass made the item
-    uvec2 tile = uvec2(item.y & 0xffffu, item.y >> 16);
-    if (!binnedTile(tileItems[countWord(tileItemIndex(tile))])) return;
     uint r = atomicAdd(tileItems[cursorWord(tileItemIndex(tile))], 1u);
     if (r >= push.first) return;
     binRecords[3u * r] = uvec4(s.v[0], s.v[1]);

@@ -27,7 +27,8 @@ VKSHADE_CONST(int, kMaxPolygon, 9);
 // Large triangles are rasterized as (triangle, tile) work items of 16x16
 // pixels, so a full-screen triangle spreads over many invocations; triangles
 // whose bounding box holds at most kSmallTrianglePixels pixels are rasterized
-// by their setup invocation directly.
+// by their setup invocation directly (except in frames that bin:
+// kBinMinPixelsPerTriangle).
 VKSHADE_CONST(uint, kTileSize, 16u);
 // A work item's tile is x | y << 16 (at most 4096 tiles a side); this bit
 // marks the items of a triangle that needed clipping, which the raster pass
@@ -53,17 +54,21 @@ VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 64u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // Binning (bins.comp) in frames with at least this many pixels per triangle
-// (the compute backend's binning()): where tiles meet large triangles' items.
-// Measured on lavapipe (compute frame, constant shading, alternated runs):
-// 1K triangles at 1920x1080 (2,100 pixels each) raster pass 14-16 -> 7.3-10.3
-// ms; at 512x512 (270 each) 2.0 -> 1.8 plus 0.3 for the bin passes; 16K
-// triangles and the teapot at 1920x1080 (mostly drawn in place) 0.3-0.5 ms
-// slower. 512 rather than 1024: 16K triangles at 3840x2160 (514 pixels
-// each, a third of them cut into items, which meet in most tiles) raster
-// pass 38-40 -> 29.6-31.4 ms plus 2.1-2.3 for the bin passes, in all four
-// models; 256 would bin 1K triangles at 512x512 as well, for no gain
-// (frame 5.4-6.2 ms either way).
-VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 512u);
+// (the compute backend's binning()): every triangle is cut into work items
+// (the setup pass draws none in place: setup.comp's kItemsOnly), and the
+// items of a tile with several go to a workgroup that owns the tile, with
+// no atomics. Measured on lavapipe against binning only the items of
+// triangles beyond kSmallTrianglePixels from 512 pixels a triangle (compute
+// frame medians, three alternated runs): the sweep's sphere at 16K
+// triangles and 3840x2160 47/46/58/80 -> 31/29/43/65 ms (constant / flat /
+// Gouraud / Phong), at 1920x1080 13/13/16/22 -> 12/10/14/19, 1K triangles
+// 0.58-1.03 of the time; teapot.json at 3840x2160 0.69-0.85, default.json
+// there 0.75-0.96 but at 1920x1080 1.08-1.28 (constant and flat: the binned
+// pass 3.5 ms against the raster and shade passes' 2.7), 72 points in all:
+// geomean 0.94. Below 32 it loses: 16K triangles at 512x512 (16 pixels
+// each) 1.23-1.31, 256K at 1920x1080 (8 each) 1.42-1.90; at 32 (256K at
+// 3840x2160) 0.68-1.04.
+VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 32u);
 // A tile with more items than this keeps the raster pass's atomics: one
 // binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
 // invocation's loops after about 65K iterations in all.
@@ -190,9 +195,10 @@ VKSHADE_CONST(uint, kTileCountWord, 3u);            // Counters::tileCount's wor
 // items. The fast path's raster pass takes an item that is its tile's only
 // one without atomics.
 VKSHADE_CONST(uint, kBindingTileItems, 34u);
-// Binning (bins.comp): per work item of an unclipped triangle, its tile's
-// run of the list, three uvec4 (the snapped corners, the depth plane, the
-// key's triangle), and the same buffer as an RGBA32UI texel view.
+// Binning (bins.comp): per binned work item of an unclipped triangle, its
+// tile's run of the list, three uvec4 (the snapped corners, the depth plane,
+// the key's triangle); from the buffer's end, a word per unbinned one (its
+// index in the work list); and the same buffer as an RGBA32UI texel view.
 VKSHADE_CONST(uint, kBindingBinRecords, 35u);
 VKSHADE_CONST(uint, kBindingBinRecordsTexels, 36u);
 VKSHADE_CONST(uint, kBindingTileItemsTexels, 37u); // R32UI over binding 34
@@ -211,6 +217,9 @@ VKSHADE_CONST(uint, kFirstLayer, 2u);
 // Args pass flag: it runs after the setup pass, before the clip pass, whose
 // work items therefore start at the count so far (Counters::clippedFirst).
 VKSHADE_CONST(uint, kArgsAfterSetup, 4u);
+// Args pass flag: it runs after binning's scatter (bins.comp), and the raster
+// pass without clipping is dispatched over the unbinned items it listed.
+VKSHADE_CONST(uint, kArgsAfterBins, 8u);
 // The raster backend's set has the same numbering up to kBindingLightsTexels;
 // it leaves 6, 8-10, 12, 14, 15 and 20-23 unused (bound to a placeholder), its
 // binding 7 holds the flat stream (draw.h) and 11 the composite's output.

@@ -27,7 +27,8 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 12) const bool kExclusiveTiles = false;
 // Specialization constant 14, with binning (bins.comp): the items of
 // unclipped triangles in tiles with more than one item this setup range were
-// binned, and the binned raster pass has taken them.
+// binned, and the binned raster pass has taken them; this pass takes the
+// others, from the scatter pass's list.
 layout(constant_id = 14) const bool kBinnedTiles = false;
 // raster_fused.comp (VKSHADE_FUSED_SHADING) compiles this pass with the
 // shading code below in a module of its own: lavapipe compiles every
@@ -69,6 +70,12 @@ const bool kFusedShading = false;
 void main() {
     // With clipping, over the clip pass's items only: they follow the setup pass's.
     uint i = linearIndex() + (kClipping ? counters.clippedFirst : 0u);
+    // With binning, over the items bins.comp's scatter left unbinned
+    // (push.first: the record capacity, which bounds that list).
+    if (kBinnedTiles && !kClipping) {
+        if (i >= min(counters.bins.y, push.first)) return;
+        i = binRecordWords[unbinnedItemWord(i)];
+    }
     if (i >= min(counters.workCount, frame.counts.w)) return;
     // The host leaves this pass's texel loads off (constant 11): it reads once
     // per work item, and the views measured no faster here.
@@ -84,7 +91,6 @@ void main() {
     ivec4 rect = ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1));
     uint items = kExclusiveTiles ? tileItems[tileItemIndex(tile)] : 0u;
     bool exclusive = kExclusiveTiles && kTriangles != kPeelTriangles && items == 1u;
-    bool binned = kBinnedTiles && !kClipping && items > 1u && items <= kMaxBinnedItems; // bins.comp's binnedTile
     // A lone item whose tile no pass has written to yet stores its keys without reading.
     bool fresh = exclusive && tileFresh(tile);
     // Each walk in a loop of its own, which lavapipe skips when no lane takes it.
@@ -101,7 +107,7 @@ void main() {
     }
     for (uint once = exclusive && !fresh ? 1u : 0u; once > 0u; --once)
         rasterizeRect(s, push.base + item.x, rect, true, false, false);
-    for (uint once = exclusive || binned ? 0u : 1u; once > 0u; --once)
+    for (uint once = exclusive ? 0u : 1u; once > 0u; --once)
         rasterizeRect(s, push.base + item.x, rect, false, false, false);
 }
 

@@ -12,6 +12,12 @@
 
 layout(local_size_x_id = 0) in;
 
+// Specialization constant 12, in the setup pass proper of frames that bin
+// (the compute backend's binning()): every triangle is cut into work items,
+// none is drawn here, so the pass carries no walk. The clip pass still draws
+// its small triangles in place.
+layout(constant_id = 12) const bool kItemsOnly = false;
+
 // t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
     uvec4 tri = triangleAt(t);
@@ -36,7 +42,7 @@ void setupOne(uint t) {
     }
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
-    if (extent.x * extent.y <= kSmallTrianglePixels) {
+    if (!kItemsOnly && extent.x * extent.y <= kSmallTrianglePixels) {
         rasterizeRect(s, push.base + t, s.bounds, false, false, false);
         return;
     }

@@ -281,20 +281,22 @@ void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int w
 // clip pass's items), and bands that start inside a row of tiles.
 TEST(FastPaths, ExclusiveTilesGiveTheReferenceBits) {
     expectReferenceBits(bigTriangles(false), 1200, 200, 150, 300, [](const Renderer& fast) {
+        EXPECT_FALSE(fast.stats().binning) << "not a valuable test: the frame bins (no setup walks, no atomics)";
         EXPECT_GT(fast.stats().workItems, 100u) << "not a valuable test: few large triangles";
     });
 }
 
-// Binning (bins.comp): in frames of large triangles, the items of a tile
-// with several go to a workgroup that owns the tile, whose invocations keep
-// their row's nearest keys over the tile's records. The reference bits,
-// with those tiles' items in front of and behind triangles the setup pass
-// drew in place (a sphere of a few dozen triangles, some small, some not)
-// and an earlier range's (a later batch), a lone item beside them (the
-// backdrop away from the rest), a triangle the near plane cuts (the clip
-// pass's items, which keep their atomics), an edge through pixel centres
-// (the top-left rule), and bands that start inside a row of tiles (the
-// binned tiles' rows in two bands).
+// Binning (bins.comp): in frames of large triangles, every triangle is cut
+// into (triangle, tile) items, and the items of a tile with several go to a
+// workgroup that owns the tile, whose invocations keep their row's nearest
+// keys over the tile's records; the raster pass takes the others from the
+// scatter pass's list. The reference bits, with those tiles' items in front
+// of and behind each other (a sphere of a few dozen triangles, some small,
+// some not, through the big triangles) and an earlier range's (a later
+// batch), a lone item beside them (the backdrop away from the rest), a
+// triangle the near plane cuts (the clip pass's items, which keep their
+// atomics), an edge through pixel centres (the top-left rule), and bands
+// that start inside a row of tiles (the binned tiles' rows in two bands).
 TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
     expectReferenceBits(bigTriangles(true), 48, 321, 241, 12, [](const Renderer& fast) {
         EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame's triangles are not binned";
@@ -322,7 +324,7 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
     Renderer keys(o);
     o.specializeModels = false;
     Renderer reference(o);
-    for (std::size_t sphere : {48, 1200})
+    for (std::size_t sphere : {48, 4800})
         for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Phong})
             for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
                 const bool interpolates = model == Shading::Gouraud || model == Shading::Phong;
@@ -464,6 +466,48 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
             EXPECT_GT(row, 100u) << "not a valuable test: row 40 is not drawn";
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
         }
+    expectNoValidationMessages({&reference, &fast});
+}
+
+// A binned frame with more items than the first work list and record list
+// hold renders again with room (the host's refit): the binned records and
+// the list of unbinned items share one buffer (bindings.h), and a frame
+// whose items overflow it must still come out right. The reference bits
+// with 96 tilted quads over most of the image (about 85,000 items, 96 in
+// most tiles), crossing each other, and one quad alone in the rest (lone
+// items); then the same frame again, which fits at once.
+TEST(FastPaths, BinnedFramesBeyondTheRecordListRenderAgain) {
+    MeshPart layers;
+    const std::uint32_t quads = 96;
+    for (std::uint32_t k = 0; k < quads; ++k) {
+        const float z = -0.5f + 0.01f * float(k), tilt = (k % 2 == 0 ? 0.25f : -0.25f);
+        const std::uint32_t v = std::uint32_t(layers.positions.size());
+        for (glm::vec2 c : {glm::vec2(-3.0f, -3.0f), glm::vec2(0.8f, -3.0f), glm::vec2(0.8f, 3.0f), glm::vec2(-3.0f, 3.0f)})
+            layers.positions.push_back({c.x, c.y, z + tilt * c.x});
+        layers.triangles.push_back({v, v + 1, v + 2});
+        layers.triangles.push_back({v, v + 2, v + 3});
+    }
+    const std::uint32_t v = std::uint32_t(layers.positions.size());
+    layers.positions.insert(layers.positions.end(),
+                            {{1.0f, -1.0f, 0.0f}, {1.4f, -1.0f, 0.0f}, {1.4f, 1.0f, 0.0f}, {1.0f, 1.0f, 0.0f}});
+    layers.triangles.push_back({v, v + 1, v + 2});
+    layers.triangles.push_back({v, v + 2, v + 3});
+    RendererOptions o;
+    o.validation = true;
+    Renderer fast(o);
+    o.specializeModels = false;
+    Renderer reference(o);
+    Scene s = basicScene(512, 512, {0.0f, 0.0f, 3.0f});
+    addObject(s, Shading::Triangles);
+    const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(layers)});
+    auto [expected, image] = renderBoth(reference, fast, s, g);
+    EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
+    EXPECT_GT(fast.stats().workItems, 65536u) << "not a valuable test: the first lists hold the items";
+    EXPECT_GT(fast.stats().attempts, 1u) << "not a valuable test: the frame fit at once";
+    EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+    Image again = fast.render(frameFromScene(s, g));
+    EXPECT_EQ(fast.stats().attempts, 1u);
+    EXPECT_EQ(differingPixels(again, expected), 0u) << "pixels that differ from the reference passes, second frame";
     expectNoValidationMessages({&reference, &fast});
 }
 
