@@ -309,9 +309,10 @@ private:
     // pixel or two beyond the edges each way; since they end at the edges
     // (kSpanSlack), 256K triangles at 3840x2160 take 90-94 ms, not 101-125,
     // and spans pay at 8 pixels a triangle too (from 4 on:
-    // kRowSpanMinPixelsPerTriangle).
+    // kRowSpanMinPixelsPerTriangle). Not in frames that bin, whose setup
+    // pass draws nothing in place.
     bool rowSpans() const {
-        return shadeByTiles() &&
+        return shadeByTiles() && !binning() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
@@ -398,8 +399,8 @@ private:
     // bins: the scan, one workgroup; the scatter, an invocation per work item,
     // reading the storage buffers like the raster pass; the binned raster
     // pass, 16 invocations a tile, without and with texel loads (constant
-    // 11); and the raster pass that leaves the binned items (raster.comp's
-    // constant 14; 13 is lights.h's, unused).
+    // 11); and the raster pass over the items the scatter left unbinned
+    // (raster.comp's constant 14; 13 is lights.h's, unused).
     void ensureBinPrograms() {
         if (binTiles_[1].pipeline) return;
         auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x) {
@@ -535,31 +536,32 @@ private:
 
     // After a frame: false when every range fit; otherwise grows the list or
     // splits the ranges that overflowed (true: render again).
+    // In a frame that bins, each item also takes a record or an entry of the
+    // unbinned items' list (bins.comp), both in the record buffer.
     bool refit(const std::vector<std::uint32_t>& counts) {
         std::size_t peak = 0;
         for (std::uint32_t c : counts) peak = std::max<std::size_t>(peak, c);
-        if (peak <= workCapacity_) {
-            // Binning's records: a frame with more items than their list renders again with room.
-            if (!binning() || peak <= recordCapacity_) return false;
-            growRecords(peak);
+        const std::size_t fits = binning() ? std::min(workCapacity_, recordCapacity_) : workCapacity_;
+        if (peak <= fits) return false;
+        if (peak > workCapacity_ && workCapacity_ < maxWorkCapacity()) {
+            growWork(std::min(peak, maxWorkCapacity()));
             return true;
         }
-        const std::size_t limit = maxWorkCapacity();
-        if (workCapacity_ < limit) {
-            growWork(std::min(peak, limit));
+        if (binning() && peak > recordCapacity_ && recordCapacity_ < maxRecordCapacity()) {
+            growRecords(std::min(peak, maxRecordCapacity()));
             return true;
         }
         std::vector<SetupRange> next;
         for (std::size_t r = 0; r < ranges_.size(); ++r) {
             const SetupRange& range = ranges_[r];
-            if (counts[r] <= workCapacity_) {
+            if (counts[r] <= fits) {
                 next.push_back(range);
                 continue;
             }
             if (range.count == 1)
                 throw std::logic_error("one triangle made more work items than the image has tiles");
             // Pieces that each fit if the items spread evenly, with room to spare.
-            splitRange(next, range, 2 * ((counts[r] + workCapacity_ - 1) / workCapacity_));
+            splitRange(next, range, 2 * ((counts[r] + fits - 1) / fits));
         }
         ranges_ = std::move(next);
         growRangeCounts();
@@ -1042,12 +1044,21 @@ private:
         growRecords(std::min(workCapacity_, std::max<std::size_t>(65536, 2 * imageTiles_)));
     }
 
+    // The most records the list may hold: as many as the work list's items,
+    // within one storage buffer's range (the raster pass finds the unbinned
+    // items' list at the end of it), but never fewer than one triangle's
+    // items can need (every tile of the image), like the work list.
+    std::size_t maxRecordCapacity() const {
+        return std::min<std::size_t>(
+            workCapacity_, std::max<std::uint64_t>(maxStorageBufferBytes(ctx_) / kBinRecordBytes, imageTiles_));
+    }
+
     void growRecords(std::size_t records) {
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(binRecords_, ctx_);
         recordCapacity_ = 0;
         descriptorsDirty_ = true;
-        const std::size_t capacity = std::min(workCapacity_, records + records / 4);
+        const std::size_t capacity = std::min(maxRecordCapacity(), records + records / 4);
         vk::createBuffer(binRecords_, ctx_, std::max<std::size_t>(capacity, 1) * kBinRecordBytes, kTexelReadUsage,
                          vk::MemoryUse::Device);
         recordCapacity_ = capacity;
@@ -1169,7 +1180,7 @@ private:
     glm::vec4 backgroundColor_{0.0f}; // this frame's
     vk::Program args_, raster_, rasterClipped_, rasterExclusive_, rasterExclusiveClipped_, rasterPeel_, rasterPeelClipped_, tiles_, composite_,
         peelArgsPass_, moveKeys_, moveKeysTiles_;
-    vk::Program rasterBinned_; // rasterExclusive_ leaving the binned items
+    vk::Program rasterBinned_; // rasterExclusive_ over the items binning left (bins.comp's list)
     vk::Program binScan_, binScatter_, binTiles_[2]; // bins.comp; binTiles_[1] reads through texel views
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count, texel loads, interpolation mode and

@@ -142,7 +142,7 @@ struct FrameStats {
     std::size_t setupRanges = 1;       // compute: setup -> raster ranges over the batches
     std::size_t bands = 1;             // compute: bands of rows the image was rendered in
     bool shadePairs = false;           // compute: the shade pass took two pixels per invocation
-    bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans
+    bool rowSpans = false;             // compute: the setup pass cut rows to the triangles' spans (not with binning)
     bool binning = false;              // compute: the triangles' items were binned per tile (RendererOptions::binning)
     bool fusedShading = false;         // compute: lone tiles could be shaded by the raster pass (RendererOptions::fusedShading)
     bool fusedBinnedTiles = false;     // compute: fresh binned tiles could be shaded by the binned raster pass, too

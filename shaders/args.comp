@@ -24,7 +24,7 @@ void main() {
     uint items = min(counters.workCount, frame.counts.w);
     if ((push.flags & kArgsAfterSetup) != 0u) counters.clippedFirst = counters.workCount;
     bool afterBins = (push.flags & kArgsAfterBins) != 0u;
-    counters.rasterArgs = dispatchFor(afterBins ? min(counters.bins.y, push.first) : items);
+    counters.rasterArgs = dispatchFor(afterBins ? min(counters.bins.y, unbinnedCapacity()) : items);
     counters.clippedArgs = dispatchFor(items - min(counters.clippedFirst, items));
     counters.clipArgs = dispatchFor(counters.clipCount);
     // A 16x16 workgroup per covered tile (shade.comp).

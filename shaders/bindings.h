@@ -48,9 +48,7 @@ layout(set = 0, binding = kBindingTileItems, std430) buffer TileItems { uint til
 layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecords { uvec4 binRecords[]; };
 // The same buffer as 32-bit words: its last words, from the end, list the
 // unbinned items of unclipped triangles (bins.comp's scatter; the raster
-// pass with binning takes those only). A range's records and that list fit
-// together: each item is one or the other, and a frame with more items than
-// the buffer has records renders again with room (the host's refit).
+// pass with binning takes those only).
 layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecordWords { uint binRecordWords[]; };
 
 // The word of binRecordWords that holds entry j of the unbinned items' list.
@@ -120,6 +118,15 @@ uint tileItemIndex(uvec2 tile) {
 // for the tallest band).
 uint tileItemCount() {
     return frame.size.z * ((push.bandRows + kTileSize - 1u) / kTileSize + 1u);
+}
+
+// The entries binning's list of unbinned items may hold (bins.comp's
+// scatter, the args and raster passes after it, whose push.first is the
+// record capacity): the records the buffer has room for less the range's
+// binned items (Counters::bins.z, the scan's count), which take a record
+// each from the front; the list takes a word each from the back.
+uint unbinnedCapacity() {
+    return push.first - min(counters.bins.z, push.first);
 }
 
 // Linear invocation index of a dispatch1D dispatch (groups folded into y).

@@ -124,6 +124,7 @@ void scan() {
         uint x = min(listed, 65535u);
         counters.bins.x = listed;
         counters.bins.y = 0u; // the scatter's list of unbinned items
+        counters.bins.z = sRecords[lane];
         counters.binArgs = uvec4(x, x == 0u ? 1u : (listed + x - 1u) / x, 1u, 0u);
     }
 }
@@ -134,7 +135,11 @@ void scan() {
 // (bindings.h's unbinnedItemWord), which the raster pass then takes: that
 // pass's pipelines have a fixed cost per invocation, paid by the binned items
 // too when it ran over the whole work list (the default scene at 3840x2160
-// with every triangle binned: 52,516 items, 9,657 of them unbinned).
+// with every triangle binned: 52,516 items, 9,657 of them unbinned). The
+// list fills the words the range's records leave (unbinnedCapacity), so the
+// two never meet, not even in a frame that overflows (a failed attempt still
+// runs every pass: a record overwritten by list entries would name
+// triangles that do not exist).
 void scatter() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
@@ -143,7 +148,7 @@ void scatter() {
     uvec2 tile = uvec2(item.y & 0xffffu, item.y >> 16);
     if (!binnedTile(tileItems[countWord(tileItemIndex(tile))])) {
         uint j = atomicAdd(counters.bins.y, 1u);
-        if (j < push.first) binRecordWords[unbinnedItemWord(j)] = i;
+        if (j < unbinnedCapacity()) binRecordWords[unbinnedItemWord(j)] = i;
         return;
     }
     Setup s;
@@ -176,7 +181,7 @@ void rasterTile() {
     bool rowInside = y >= int(push.bandFirst) && y < int(push.bandFirst + push.bandRows);
     int n = rowInside ? min(int(kTileSize), int(frame.size.x) - x0) : 0;
     uint index = rowInside ? uint(y - int(push.bandFirst)) * frame.size.x + uint(x0) : 0u;
-    // The keys so far (the setup pass's in-place triangles, the earlier
+    // The keys so far (the clip pass's in-place triangles, the earlier
     // ranges'), kept here over the tile's records; a fresh tile's are all
     // empty. Every loop over them is unrolled, so that each index is a
     // constant and the array lives in registers: one loop with a variable

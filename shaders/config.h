@@ -40,7 +40,8 @@ VKSHADE_CONST(uint, kClippedItem, 0x80000000u);
 // 16K pixels, well inside lavapipe's ~65K loop iterations an invocation.
 VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 // The setup pass cuts each row to the triangle's span (kRowSpans) in frames
-// with at least this many pixels per triangle (the compute backend's
+// that do not bin (kBinMinPixelsPerTriangle) with at least this many pixels
+// per triangle (the compute backend's
 // rowSpans). 4 rather than 16 since the spans are tight (raster.h's
 // kSpanSlack): 256K triangles at 1920x1080 (8 pixels each), setup pass
 // 25.9-32.5 -> 21.9-26.2 ms; at 2 pixels a triangle (1M at 1920x1080) no

@@ -70,10 +70,9 @@ const bool kFusedShading = false;
 void main() {
     // With clipping, over the clip pass's items only: they follow the setup pass's.
     uint i = linearIndex() + (kClipping ? counters.clippedFirst : 0u);
-    // With binning, over the items bins.comp's scatter left unbinned
-    // (push.first: the record capacity, which bounds that list).
+    // With binning, over the items bins.comp's scatter left unbinned.
     if (kBinnedTiles && !kClipping) {
-        if (i >= min(counters.bins.y, push.first)) return;
+        if (i >= min(counters.bins.y, unbinnedCapacity())) return;
         i = binRecordWords[unbinnedItemWord(i)];
     }
     if (i >= min(counters.workCount, frame.counts.w)) return;

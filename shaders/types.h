@@ -73,7 +73,8 @@ struct Counters {
     uvec4 shadeArgs;   // VkDispatchIndirectCommand for the shade pass over covered tiles
     uvec4 homogeneous; // x: pixels the shade pass listed for the homogeneous pass (homogeneousList)
     uvec4 homogeneousArgs; // VkDispatchIndirectCommand for that pass
-    uvec4 bins;        // x: tiles with binned items this setup range (bins.comp's list); y: unbinned items listed
+    uvec4 bins;        // this setup range's binning (bins.comp): x, tiles with binned items; y, unbinned items
+                       // listed; z, binned items
     uvec4 binArgs;     // VkDispatchIndirectCommand for the binned raster pass, a workgroup per tile
     uvec4 clippedArgs; // VkDispatchIndirectCommand for the raster pass over the clip pass's items
 };

@@ -168,11 +168,15 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
 // each row of a triangle's bounds to the span its edges allow (found in
 // float, widened): the reference passes' bits, which walk the whole bounds.
 // About 73 and 18 pixels a triangle: rows of a few pixels, and spans cut
-// down to one or none.
+// down to one or none. (Binning off: from 32 pixels a triangle a frame bins,
+// and its setup pass draws nothing in place.)
 TEST(FastPaths, RowSpansGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
+    RendererOptions o;
+    o.validation = true;
+    o.binning = false;
+    Renderer fast(o);
     for (std::size_t triangles : {600, 2400}) {
         for (Shading model : {Shading::Constant, Shading::Gouraud, Shading::Phong})
             for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
@@ -312,7 +316,7 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 // bits, and the keys' (fusedShading off), in each of those models (Gouraud
 // and Phong in both interpolations), with a point and a directional light, over tiles of one
 // triangle (the backdrop, the big triangles' insides) beside tiles of
-// several (their edges, the sphere drawn in place, the items of the triangle
+// several (their edges, the sphere, the items of the triangle
 // the near plane cuts), with binning (a frame of large triangles) and
 // without (one more small sphere: fewer pixels a triangle), and Phong with
 // every lighting feature and with more lights than the unrolled loop takes.
@@ -404,10 +408,14 @@ glm::vec3 atWindow(const Scene& s, double x, double y) {
 // of 40 bits, the reference bits. (A span ending 1/100 pixel short of the
 // quotient leaves those columns out; the float error that the slack covers
 // is far smaller, and no exact geometry provokes it from world coordinates.)
+// Binning off, as above.
 TEST(FastPaths, RowSpansKeepTheCentresOnFarReachingEdges) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
+    RendererOptions o;
+    o.validation = true;
+    o.binning = false;
+    Renderer fast(o);
     Scene s = basicScene(241, 181, {0.0f, 0.0f, 3.0f});
     addObject(s, Shading::Constant);
     MeshPart slivers;
@@ -503,7 +511,8 @@ TEST(FastPaths, BinnedFramesBeyondTheRecordListRenderAgain) {
     auto [expected, image] = renderBoth(reference, fast, s, g);
     EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
     EXPECT_GT(fast.stats().workItems, 65536u) << "not a valuable test: the first lists hold the items";
-    EXPECT_GT(fast.stats().attempts, 1u) << "not a valuable test: the frame fit at once";
+    // The work list overflows first, then (attempt 3) the record list alone.
+    EXPECT_GE(fast.stats().attempts, 3u) << "not a valuable test: the record list did not overflow";
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
     Image again = fast.render(frameFromScene(s, g));
     EXPECT_EQ(fast.stats().attempts, 1u);
@@ -516,8 +525,7 @@ TEST(FastPaths, BinnedFramesBeyondTheRecordListRenderAgain) {
 // walk 16 pixels per item, and lavapipe stops an invocation's loops after
 // about 65K iterations. The reference bits with 4,200 triangles of 1,000
 // pixels or more around the image's centre, each nearer than the last, in a
-// frame that bins (just over 1,024 pixels a triangle, and the triangles large
-// enough to be cut into items).
+// frame that bins (just over 1,024 pixels a triangle).
 TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
     const std::uint32_t count = 4200;
     MeshPart crowd;
