@@ -500,11 +500,11 @@ TEST(FastPaths, BinnedFramesBeyondTheRecordListRenderAgain) {
                             {{1.0f, -1.0f, 0.0f}, {1.4f, -1.0f, 0.0f}, {1.4f, 1.0f, 0.0f}, {1.0f, 1.0f, 0.0f}});
     layers.triangles.push_back({v, v + 1, v + 2});
     layers.triangles.push_back({v, v + 2, v + 3});
-    RendererOptions o;
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    RendererOptions o; // a renderer of its own: its lists start at their first size
     o.validation = true;
     Renderer fast(o);
-    o.specializeModels = false;
-    Renderer reference(o);
     Scene s = basicScene(512, 512, {0.0f, 0.0f, 3.0f});
     addObject(s, Shading::Triangles);
     const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(layers)});
@@ -537,11 +537,9 @@ TEST(FastPaths, CrowdedTilesKeepTheAtomics) {
         }
         crowd.triangles.push_back({3 * k, 3 * k + 1, 3 * k + 2});
     }
-    RendererOptions o;
-    o.validation = true;
-    Renderer fast(o);
-    o.specializeModels = false;
-    Renderer reference(o);
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
     Scene s = basicScene(2112, 2112, {0.0f, 0.0f, 3.0f});
     addObject(s, Shading::Triangles);
     const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(crowd)});
