@@ -256,7 +256,7 @@ private:
     struct ModelPasses {
         vk::Program vertex, setup, clip;
         vk::Program setupSpans; // the setup pass cutting rows to spans (kRowSpans, rowSpans)
-        vk::Program setupItems; // the setup pass drawing no triangle in place (kItemsOnly, binning)
+        vk::Program setupBinning; // the setup pass drawing only the tiniest triangles in place (kBinning, binning)
         vk::Program shade[2]; // without and with the wireframe overlay (shade.comp's constant 7)
         vk::Program shadePairs[2]; // the same, two pixels per invocation (kShadeCoveredPairs)
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
@@ -310,14 +310,14 @@ private:
     // (kSpanSlack), 256K triangles at 3840x2160 take 90-94 ms, not 101-125,
     // and spans pay at 8 pixels a triangle too (from 4 on:
     // kRowSpanMinPixelsPerTriangle). Not in frames that bin, whose setup
-    // pass draws nothing in place.
+    // pass draws only triangles of a few pixels in place.
     bool rowSpans() const {
         return shadeByTiles() && !binning() &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kRowSpanMinPixelsPerTriangle) * geometry_.triangleCount;
     }
 
-    // Whether every opaque triangle is cut into work items (setup.comp's
-    // kItemsOnly) and the items of unclipped triangles are binned per tile
+    // Whether every opaque triangle but the tiniest is cut into work items
+    // (setup.comp's kBinning) and the items of unclipped triangles are binned per tile
     // (bins.comp) where tiles have several, instead of drawn in the setup
     // pass or walked one per invocation with atomics: in the fast path, for
     // frames of large triangles (config.h's kBinMinPixelsPerTriangle).
@@ -434,12 +434,12 @@ private:
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
         // shade.comp's, unused here).
-        // 12: setup.comp's kItemsOnly; 13: the unrolled lights that are point
+        // 12: setup.comp's kBinning; 13: the unrolled lights that are point
         // or spot lights (lights.h).
         const std::uint32_t spec[] = {model, 1, storage, lighting, 0, 0, which, 0, n, t, 0, positional};
         const std::uint32_t noClipping[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 0, positional}; // the setup pass proper
         const std::uint32_t spans[] = {model, 0, storage, lighting, 0, 0, which, 1, n, t, 0, positional};
-        const std::uint32_t itemsOnly[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 1, positional};
+        const std::uint32_t binningSetup[] = {model, 0, storage, lighting, 0, 0, which, 0, n, t, 1, positional};
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         if (transparency && !p.peelSetup.pipeline)
@@ -466,8 +466,8 @@ private:
         if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (rowSpans() && !p.setupSpans.pipeline)
             vk::createComputeProgram(p.setupSpans, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spans);
-        if (binning() && !p.setupItems.pipeline)
-            vk::createComputeProgram(p.setupItems, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, itemsOnly);
+        if (binning() && !p.setupBinning.pipeline)
+            vk::createComputeProgram(p.setupBinning, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, binningSetup);
         if (!p.shade[wireframe].pipeline)
             vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
@@ -758,7 +758,7 @@ private:
             if (binning()) binTiles = fusedBins ? &passes.binTilesFused : &binTiles_[texelLoads() ? 1 : 0];
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
-                               {binning() ? &passes.setupItems : spans ? &passes.setupSpans : &passes.setup,
+                               {binning() ? &passes.setupBinning : spans ? &passes.setupSpans : &passes.setup,
                                 &passes.clip, raster,
                                 shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binTiles},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
@@ -1158,7 +1158,7 @@ private:
         vk::destroyTimer(timer_, ctx_);
         for (auto& [key, m] : passes_)
             for (vk::Program* p :
-                 {&m.vertex, &m.setup, &m.setupSpans, &m.setupItems, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
+                 {&m.vertex, &m.setup, &m.setupSpans, &m.setupBinning, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
                   &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1], &m.binTilesFused})
                 vk::destroyProgram(*p, ctx_);

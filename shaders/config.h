@@ -27,8 +27,8 @@ VKSHADE_CONST(int, kMaxPolygon, 9);
 // Large triangles are rasterized as (triangle, tile) work items of 16x16
 // pixels, so a full-screen triangle spreads over many invocations; triangles
 // whose bounding box holds at most kSmallTrianglePixels pixels are rasterized
-// by their setup invocation directly (except in frames that bin:
-// kBinMinPixelsPerTriangle).
+// by their setup invocation directly (in frames that bin, only those of at
+// most kBinningInPlacePixels: kBinMinPixelsPerTriangle).
 VKSHADE_CONST(uint, kTileSize, 16u);
 // A work item's tile is x | y << 16 (at most 4096 tiles a side); this bit
 // marks the items of a triangle that needed clipping, which the raster pass
@@ -55,8 +55,9 @@ VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 64u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // Binning (bins.comp) in frames with at least this many pixels per triangle
-// (the compute backend's binning()): every triangle is cut into work items
-// (the setup pass draws none in place: setup.comp's kItemsOnly), and the
+// (the compute backend's binning()): every triangle but the tiniest
+// (kBinningInPlacePixels) is cut into work items (setup.comp's kBinning),
+// and the
 // items of a tile with several go to a workgroup that owns the tile, with
 // no atomics. Measured on lavapipe against binning only the items of
 // triangles beyond kSmallTrianglePixels from 512 pixels a triangle (compute
@@ -70,6 +71,16 @@ VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // each) 1.23-1.31, 256K at 1920x1080 (8 each) 1.42-1.90; at 32 (256K at
 // 3840x2160) 0.68-1.04.
 VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 32u);
+// In frames that bin, a triangle whose bounds hold at most this many pixels
+// is still drawn by its setup invocation: a mesh far from the camera in a
+// frame of few pixels a triangle on average (the teapot at three times its
+// distance, 1920x1080: 4 pixels a triangle on screen, 130 over the frame)
+// made records of a pixel or two, each costing the binned pass 16 rows of
+// 16 pixels. Measured (six alternated runs, second-lowest frame medians):
+// that teapot at 1920x1080 constant / Phong 0.77 / 0.78 of binning every
+// triangle, at 3840x2160 0.98 / 0.94; 37 points of the sphere, both scenes
+// and that teapot: geomean 0.96, the others within the noise (0.85-1.16).
+VKSHADE_CONST(uint, kBinningInPlacePixels, 16u);
 // A tile with more items than this keeps the raster pass's atomics: one
 // binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
 // invocation's loops after about 65K iterations in all.

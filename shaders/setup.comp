@@ -13,10 +13,11 @@
 layout(local_size_x_id = 0) in;
 
 // Specialization constant 12, in the setup pass proper of frames that bin
-// (the compute backend's binning()): every triangle is cut into work items,
-// none is drawn here, so the pass carries no walk. The clip pass still draws
-// its small triangles in place.
-layout(constant_id = 12) const bool kItemsOnly = false;
+// (the compute backend's binning()): only a triangle whose bounds hold at
+// most kBinningInPlacePixels pixels is drawn here, every other one is cut
+// into work items for binning. The clip pass still draws its small
+// triangles (kSmallTrianglePixels) in place.
+layout(constant_id = 12) const bool kBinning = false;
 
 // t is local to the batch; visibility keys carry the global push.base + t.
 void setupOne(uint t) {
@@ -42,7 +43,7 @@ void setupOne(uint t) {
     }
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;
-    if (!kItemsOnly && extent.x * extent.y <= kSmallTrianglePixels) {
+    if (extent.x * extent.y <= (kBinning ? kBinningInPlacePixels : kSmallTrianglePixels)) {
         rasterizeRect(s, push.base + t, s.bounds, false, false, false);
         return;
     }

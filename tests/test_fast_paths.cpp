@@ -169,7 +169,7 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
 // float, widened): the reference passes' bits, which walk the whole bounds.
 // About 73 and 18 pixels a triangle: rows of a few pixels, and spans cut
 // down to one or none. (Binning off: from 32 pixels a triangle a frame bins,
-// and its setup pass draws nothing in place.)
+// and its setup pass draws only triangles of a few pixels in place.)
 TEST(FastPaths, RowSpansGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
@@ -290,8 +290,9 @@ TEST(FastPaths, ExclusiveTilesGiveTheReferenceBits) {
     });
 }
 
-// Binning (bins.comp): in frames of large triangles, every triangle is cut
-// into (triangle, tile) items, and the items of a tile with several go to a
+// Binning (bins.comp): in frames of large triangles, every triangle but the
+// tiniest (BinnedFramesDrawTinyTrianglesInPlace) is cut into (triangle,
+// tile) items, and the items of a tile with several go to a
 // workgroup that owns the tile, whose invocations keep their row's nearest
 // keys over the tile's records; the raster pass takes the others from the
 // scatter pass's list. The reference bits, with those tiles' items in front
@@ -474,6 +475,36 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
             EXPECT_GT(row, 100u) << "not a valuable test: row 40 is not drawn";
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
         }
+    expectNoValidationMessages({&reference, &fast});
+}
+
+// In a frame that bins, a triangle whose bounds hold at most
+// kBinningInPlacePixels pixels is still drawn by the setup pass, with
+// atomics, before the binned pass reads the tiles it reached: the reference
+// bits with a fine sphere far off (triangles of a few pixels) over the big
+// triangles and the backdrop, in front of some and behind others (the
+// backdrop's tiles binned), and its pixels in tiles the binned pass shades
+// itself where nothing else reached them (constant shading, fused).
+TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    for (Shading model : {Shading::Triangles, Shading::Constant}) {
+        SCOPED_TRACE(toString(model));
+        Scene s = basicScene(321, 241, {0.0f, 0.0f, 3.0f});
+        addObject(s, model);
+        addObject(s, model, {0.2f, 0.5f, 0.7f});
+        s.objects[1].transform.translate = {0.1f, 0.2f, 0.8f};
+        s.objects[1].transform.scale = glm::vec3(0.25f);
+        const std::size_t sphere = 1600;
+        const Geometry g =
+            buildGeometry(s, std::vector<Mesh>{meshOf(bigTriangles(true)), meshOf(makeSphereWithTriangles(sphere))});
+        auto [expected, image] = renderBoth(reference, fast, s, g);
+        EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
+        EXPECT_LT(fast.stats().workItems, sphere) << "not a valuable test: the sphere's triangles became items";
+        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        if (model == Shading::Constant) EXPECT_TRUE(fast.stats().fusedBinnedTiles);
+    }
     expectNoValidationMessages({&reference, &fast});
 }
 
