@@ -87,7 +87,8 @@ struct RendererOptions {
     // fetch costs a fraction of a storage-buffer load).
     bool texelLoads = true;
     // Compute backend, with specializeModels: in frames of large triangles
-    // (at least 32 pixels each), the raster work of every triangle binned per
+    // (at least 32 pixels each), the raster work of every triangle but the
+    // tiniest (bounds of at most 16 pixels, drawn in place) binned per
     // 16x16 tile, a workgroup per tile keeping each pixel's nearest triangle
     // in a register; false draws small triangles in the setup pass and walks
     // each (triangle, tile) item of a large one in one invocation, with

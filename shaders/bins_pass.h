@@ -181,8 +181,8 @@ void rasterTile() {
     bool rowInside = y >= int(push.bandFirst) && y < int(push.bandFirst + push.bandRows);
     int n = rowInside ? min(int(kTileSize), int(frame.size.x) - x0) : 0;
     uint index = rowInside ? uint(y - int(push.bandFirst)) * frame.size.x + uint(x0) : 0u;
-    // The keys so far (the clip pass's in-place triangles, the earlier
-    // ranges'), kept here over the tile's records; a fresh tile's are all
+    // The keys so far (the setup and clip passes' in-place triangles, the
+    // earlier ranges'), kept here over the tile's records; a fresh tile's are all
     // empty. Every loop over them is unrolled, so that each index is a
     // constant and the array lives in registers: one loop with a variable
     // index puts it in memory, which lavapipe reaches lane by lane (binned

@@ -285,7 +285,7 @@ void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int w
 // clip pass's items), and bands that start inside a row of tiles.
 TEST(FastPaths, ExclusiveTilesGiveTheReferenceBits) {
     expectReferenceBits(bigTriangles(false), 1200, 200, 150, 300, [](const Renderer& fast) {
-        EXPECT_FALSE(fast.stats().binning) << "not a valuable test: the frame bins (no setup walks, no atomics)";
+        EXPECT_FALSE(fast.stats().binning) << "not a valuable test: the frame bins (few setup walks, no atomics)";
         EXPECT_GT(fast.stats().workItems, 100u) << "not a valuable test: few large triangles";
     });
 }
@@ -480,32 +480,59 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
 
 // In a frame that bins, a triangle whose bounds hold at most
 // kBinningInPlacePixels pixels is still drawn by the setup pass, with
-// atomics, before the binned pass reads the tiles it reached: the reference
-// bits with a fine sphere far off (triangles of a few pixels) over the big
-// triangles and the backdrop, in front of some and behind others (the
-// backdrop's tiles binned), and its pixels in tiles the binned pass shades
-// itself where nothing else reached them (constant shading, fused).
+// atomics, before the binned and raster passes read the tiles it reached:
+// the reference bits with two fine spheres far off (triangles of a few
+// pixels), one in front of the big triangles' binned tiles, one in front of
+// the backdrop's lone-item tiles, whose walk then reads the keys; in the
+// triangle view and in constant and flat shading (the binned and raster
+// passes shading fresh tiles themselves beside the spheres' tiles), whole
+// and in batches and bands (setup ranges in turn, bands starting inside a
+// row of tiles). The spheres make almost no work items: the frame's items
+// are the big triangles' (the same frame without the spheres).
 TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
-    for (Shading model : {Shading::Triangles, Shading::Constant}) {
+    RendererOptions o;
+    o.validation = true;
+    o.maxBatchTriangles = 700;
+    o.maxBandRows = 40;
+    Renderer split(o);
+    const MeshPart sphere = makeSphereWithTriangles(1000);
+    for (Shading model : {Shading::Triangles, Shading::Constant, Shading::Flat}) {
         SCOPED_TRACE(toString(model));
         Scene s = basicScene(321, 241, {0.0f, 0.0f, 3.0f});
         addObject(s, model);
-        addObject(s, model, {0.2f, 0.5f, 0.7f});
-        s.objects[1].transform.translate = {0.1f, 0.2f, 0.8f};
-        s.objects[1].transform.scale = glm::vec3(0.25f);
-        const std::size_t sphere = 1600;
-        const Geometry g =
-            buildGeometry(s, std::vector<Mesh>{meshOf(bigTriangles(true)), meshOf(makeSphereWithTriangles(sphere))});
-        auto [expected, image] = renderBoth(reference, fast, s, g);
-        EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
-        EXPECT_LT(fast.stats().workItems, sphere) << "not a valuable test: the sphere's triangles became items";
-        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-        if (model == Shading::Constant) EXPECT_TRUE(fast.stats().fusedBinnedTiles);
+        std::size_t items[2] = {0, 0};
+        for (bool spheres : {false, true}) {
+            if (spheres) {
+                addObject(s, model, {0.2f, 0.5f, 0.7f});
+                s.objects[1].transform.translate = {0.1f, 0.2f, 0.8f};
+                s.objects[1].transform.scale = glm::vec3(0.12f);
+                addObject(s, model, {0.7f, 0.5f, 0.2f});
+                s.objects[2].transform.translate = {1.2f, 0.6f, 0.5f};
+                s.objects[2].transform.scale = glm::vec3(0.1f);
+            }
+            std::vector<Mesh> meshes{meshOf(bigTriangles(true))};
+            if (spheres) meshes.insert(meshes.end(), {meshOf(sphere), meshOf(sphere)});
+            const Geometry g = buildGeometry(s, meshes);
+            auto [expected, image] = renderBoth(reference, fast, s, g);
+            EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
+            EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+            if (model != Shading::Triangles) EXPECT_TRUE(fast.stats().fusedBinnedTiles);
+            items[spheres] = fast.stats().workItems;
+            if (!spheres) continue;
+            split.upload(g);
+            Image parts = split.render(frameFromScene(s, g));
+            EXPECT_GT(split.stats().setupRanges, 1u);
+            EXPECT_GT(split.stats().bands, 1u);
+            EXPECT_TRUE(split.stats().binning);
+            EXPECT_EQ(differingPixels(parts, expected), 0u) << "pixels that differ, in batches and bands";
+        }
+        EXPECT_LT(items[1], items[0] + sphere.triangles.size() / 20)
+            << "not a valuable test: the spheres' triangles became work items";
     }
-    expectNoValidationMessages({&reference, &fast});
+    expectNoValidationMessages({&reference, &fast, &split});
 }
 
 // A binned frame with more items than the first work list and record list
