@@ -198,10 +198,7 @@ public:
                 passesFor(frameModel(f), frameLighting(f), frameLightCount(f), f.wireframe, transparent,
                           frameInterpolation(f), framePositionalLights(f));
             const std::size_t bands = bandCount();
-            vk::timerReserve(timer_, ctx_,
-                             std::uint32_t(1 + bands * (4 + 5 * ranges_.size() + 2 * geometry_.batches.size() +
-                                                       (transparent ? 1 + kMaxTransparentLayers *
-                                                                              (2 + 4 * ranges_.size()) : 0))));
+            vk::timerReserve(timer_, ctx_, timerMarks(bands, fastPhong, transparent));
             vk::submitOnce(ctx_, pool_, [&](VkCommandBuffer cmd) {
                 if (fastPhong) {
                     vk::timerBegin(timer_, cmd);
@@ -667,6 +664,18 @@ private:
         vkCmdFillBuffer(cmd, tileItems_.buffer, 0, VK_WHOLE_SIZE, 0u); // the counts are the range's
         computeBarrier(cmd, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    }
+
+    // The timestamps a frame writes (timer.h), at most: the start, fast
+    // Phong's pass, then per band clear, background, tiles and band copy,
+    // vertex and shade per batch, per range setup, clip, args, bins, binned
+    // and raster (rasterizeRange, recordBins), and the transparent layers'
+    // passes (recordTransparency). A short count loses the frame's last
+    // passes, and with them its time (timerRead then gives none).
+    std::uint32_t timerMarks(std::size_t bands, bool fastPhong, bool transparent) const {
+        const std::size_t perRange = 6, ranges = ranges_.size(), batches = geometry_.batches.size();
+        const std::size_t layers = transparent ? 1 + kMaxTransparentLayers * (1 + batches + perRange * ranges) : 0;
+        return std::uint32_t(1 + (fastPhong ? 1 : 0) + bands * (4 + 2 * batches + perRange * ranges + layers));
     }
 
     // Binning of the range's unclipped items (bins.comp): the scan of the

@@ -528,6 +528,12 @@ TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
             EXPECT_GT(split.stats().bands, 1u);
             EXPECT_TRUE(split.stats().binning);
             EXPECT_EQ(differingPixels(parts, expected), 0u) << "pixels that differ, in batches and bands";
+            // Every pass was timed, to the last band's copy: a timer short of
+            // marks (six a range with binning) loses the frame's last passes.
+            const std::vector<PassTime>& passes = split.stats().passes;
+            ASSERT_GE(passes.size(), 2u) << "no pass times (or the timer ran out of timestamps)";
+            EXPECT_EQ(passes.back().name, "frame");
+            EXPECT_EQ(passes[passes.size() - 2].name, "band copy");
         }
         EXPECT_LT(items[1], items[0] + sphere.triangles.size() / 20)
             << "not a valuable test: the spheres' triangles became work items";

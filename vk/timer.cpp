@@ -36,20 +36,25 @@ void timerReserve(Timer& t, const Context& ctx, std::uint32_t capacity) {
 void timerBegin(Timer& t, VkCommandBuffer cmd) {
     t.used = 0;
     t.names.clear();
+    t.overflowed = false;
     if (!t.supported) return;
     vkCmdResetQueryPool(cmd, t.pool, 0, t.capacity);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, t.pool, t.used++);
 }
 
 void timerMark(Timer& t, VkCommandBuffer cmd, const char* name) {
-    if (!t.supported || t.used >= t.capacity) return;
+    if (!t.supported) return;
+    if (t.used >= t.capacity) {
+        t.overflowed = true;
+        return;
+    }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, t.pool, t.used++);
     t.names.push_back(name);
 }
 
 std::vector<PassTime> timerRead(const Timer& t, const Context& ctx) {
     std::vector<PassTime> out;
-    if (!t.supported || t.used < 2) return out;
+    if (!t.supported || t.overflowed || t.used < 2) return out;
     std::vector<std::uint64_t> ticks(t.used);
     VK_CHECK(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used, ticks.size() * sizeof(std::uint64_t),
                                    ticks.data(), sizeof(std::uint64_t),

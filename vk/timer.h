@@ -17,6 +17,7 @@ struct Timer {
     std::uint32_t used = 0;
     std::vector<std::string> names; // names[k - 1] is the pass ending at query k
     bool supported = false;
+    bool overflowed = false; // a mark found the pool full (the caller's count was short)
     double periodNs = 1.0;
 };
 
@@ -38,7 +39,9 @@ struct PassTime {
 // Reads the timestamps of a completed submission: one entry per pass name
 // (the sum over the passes of that name, in order of first appearance) and a
 // final "frame" entry from the first to the last timestamp. Empty when the
-// queue does not support timestamps.
+// queue does not support timestamps, or when a mark found the pool full: the
+// passes after it, and so the frame's end, went unmeasured, and a frame time
+// that leaves them out would understate it.
 std::vector<PassTime> timerRead(const Timer& t, const Context& ctx);
 
 } // namespace vk
