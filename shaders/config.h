@@ -68,8 +68,10 @@ VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // there 0.75-0.96 but at 1920x1080 1.08-1.28 (constant and flat: the binned
 // pass 3.5 ms against the raster and shade passes' 2.7), 72 points in all:
 // geomean 0.94. Below 32 it loses: 16K triangles at 512x512 (16 pixels
-// each) 1.23-1.31, 256K at 1920x1080 (8 each) 1.42-1.90; at 32 (256K at
-// 3840x2160) 0.68-1.04.
+// each) 1.23-1.31, 256K at 1920x1080 (8 each) 1.42-1.90, and 256K at
+// 3840x2160 (31.8 each: binning from 24) 1.1-1.3 (its items need two setup
+// ranges, and so the shade pass: no fused shading). (An earlier 0.68-1.04
+// there had lost the shade pass's timestamps, 338169b.)
 VKSHADE_CONST(uint, kBinMinPixelsPerTriangle, 32u);
 // In frames that bin, a triangle whose bounds hold at most this many pixels
 // is still drawn by its setup invocation: a mesh far from the camera in a
