@@ -172,6 +172,7 @@ struct SplitOptions {
     bool texelLoads = true;       // RendererOptions::texelLoads
     bool binning = true;          // RendererOptions::binning
     bool fusedShading = true;     // RendererOptions::fusedShading
+    bool planes = true;           // RendererOptions::planes
     std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 

@@ -22,6 +22,7 @@
 #include "raster.comp.h"
 #include "raster_fused.comp.h"
 #include "setup.comp.h"
+#include "planes.comp.h"
 #include "shade.comp.h"
 #include "peelargs.comp.h"
 #include "tiles.comp.h"
@@ -43,7 +44,8 @@ constexpr std::array<vk::BindingType, kBindingCount> kBindingTypes = [] {
                                    {kBindingFaceColorTexels, four},
                                    {kBindingTileListTexels, VK_FORMAT_R32_UINT},
                                    {kBindingCountersTexels, VK_FORMAT_R32_UINT}, {kBindingLightsTexels, four},
-                                   {kBindingBinRecordsTexels, four}, {kBindingTileItemsTexels, VK_FORMAT_R32_UINT}})
+                                   {kBindingBinRecordsTexels, four}, {kBindingTileItemsTexels, VK_FORMAT_R32_UINT},
+                                   {kBindingPlanesTexels, four}})
         t[binding] = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, format};
     return t;
 }();
@@ -172,6 +174,7 @@ public:
             ensureRecords();
             ensureBinPrograms();
         }
+        if (usesPlanes(frameModel(f), f.wireframe)) ensurePlanes();
         ensureClipList();
         limitRanges();
         growRangeCounts();
@@ -210,7 +213,8 @@ public:
                     record(cmd, passes, band, f.wireframe, !fastPhong, transparent,
                            shadesPairs(frameModel(f)), rowSpans(),
                            fusesShading(frameModel(f), f.wireframe, transparent),
-                           shadesBinnedTiles(frameModel(f), f.wireframe, transparent));
+                           shadesBinnedTiles(frameModel(f), f.wireframe, transparent),
+                           usesPlanes(frameModel(f), f.wireframe));
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t peels = transparent ? 1 + kMaxTransparentLayers : 1;
@@ -236,11 +240,12 @@ public:
         stats.fusedShading = fusesShading(frameModel(f), f.wireframe, transparent);
         stats.fusedBinnedTiles = shadesBinnedTiles(frameModel(f), f.wireframe, transparent);
         stats.texelLoads = texelLoads();
+        stats.planes = usesPlanes(frameModel(f), f.wireframe);
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
                                   uniformLights_.size + image_.size + tileFlags_.size + tileItems_.size + binRecords_.size +
-                                  tileList_.size +
+                                  tileList_.size + planes_.size +
                                   homogeneousList_.size +
                                   fastPhong_.buffer.size + accum_.size + layerKeys_.size + prevKeys_.size +
                                   transparentList_.size + peelState_.size + peelArgs_.size;
@@ -259,8 +264,11 @@ private:
         vk::Program layer[2]; // transparency: a peeled layer into the accumulation (kShadeLayer)
         vk::Program homogeneous[2]; // the pixels the covered-tile shade pass left (kShadeHomogeneous)
         vk::Program peelSetup, peelClip; // transparency: the setup and clip passes of the peel passes
-        vk::Program rasterFused[2]; // the raster pass shading lone tiles (fusesShading), without and with binning
+        // The raster pass shading lone tiles (fusesShading): [binning][planes] (usesPlanes).
+        vk::Program rasterFused[2][2];
         vk::Program binTilesFused;  // the binned raster pass shading fresh tiles (fusesShading and binning)
+        vk::Program planes;         // planes.comp (usesPlanes)
+        vk::Program shadePlanes, shadePairsPlanes; // shade and shadePairs from the planes (usesPlanes)
     };
 
     // The shade pass over the covered tiles' covered pixels, the band filled
@@ -291,6 +299,19 @@ private:
         return std::uint64_t(width_) * height_ >=
                std::uint64_t(unlit ? kPairMinPixelsPerTriangleUnlit : kPairMinPixelsPerTriangle) *
                    geometry_.triangleCount;
+    }
+
+    // Whether the covered-tile shade pass takes Gouraud's and Phong's values
+    // from each triangle's planes (planes.comp, shading.h's kPlanes), which a
+    // pass before it computes per triangle, instead of deriving them from the
+    // corners at every pixel: in the fast path, for one of those models
+    // without the overlay, in frames of at least kPlaneMinPixelsPerTriangle
+    // pixels a triangle (the planes cost 112 bytes a triangle, within one
+    // storage buffer, and a pass over every triangle).
+    bool usesPlanes(std::uint32_t model, bool wireframe) const {
+        return shadeByTiles() && split_.planes && !wireframe && (model == kShadingGouraud || model == kShadingPhong) &&
+               std::uint64_t(width_) * height_ >= std::uint64_t(kPlaneMinPixelsPerTriangle) * geometry_.triangleCount &&
+               planesBytes() <= maxStorageBufferBytes(ctx_);
     }
 
     // Whether the setup pass cuts each row of a triangle's bounds to the span
@@ -473,6 +494,20 @@ private:
         if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
+        // The planes pass and the shade passes that read its planes (14: kPlanes).
+        if (usesPlanes(model, wireframe)) {
+            if (!p.planes.pipeline)
+                vk::createComputeProgram(p.planes, ctx_, layout_, kSpv_planes_comp, kGroupSize1D, 1, shadeSpec);
+            std::array<std::uint32_t, 13> planesSpec;
+            std::copy(std::begin(shadeSpec), std::end(shadeSpec), planesSpec.begin());
+            planesSpec[12] = 1;
+            if (!shadesPairs(model) && !p.shadePlanes.pipeline)
+                vk::createComputeProgram(p.shadePlanes, ctx_, layout_, kSpv_shade_comp, kTileSize, kTileSize, planesSpec);
+            std::copy(std::begin(pairsSpec), std::end(pairsSpec), planesSpec.begin());
+            if (shadesPairs(model) && !p.shadePairsPlanes.pipeline)
+                vk::createComputeProgram(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
+                                         planesSpec);
+        }
         // Only models that interpolate can leave pixels to the homogeneous pass.
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
                                   model == kShadingNormals || model == kShadingPhongFast;
@@ -488,13 +523,14 @@ private:
                                      shadeGroupSize(), layerSpec);
         // The raster pass that shades lone tiles: rasterExclusive_'s
         // constants (or rasterBinned_'s) with the model's, the lights', the
-        // texel loads (its colour reads are per pixel) and the interpolation
-        // mode (15, 16).
+        // texel loads (its colour reads are per pixel), the interpolation
+        // mode (15, 16) and the planes (17).
         const std::uint32_t binned = binning() ? 1u : 0u;
+        const std::uint32_t planes = usesPlanes(model, wireframe) ? 1u : 0u;
         const std::uint32_t fusedSpec[] = {model, 0, storage, lighting, 0, 0, kEveryTriangle, 0, n, t, 1,
-                                           positional, binned, 1, interpolation};
-        if (fused && !p.rasterFused[binned].pipeline)
-            vk::createComputeProgram(p.rasterFused[binned], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
+                                           positional, binned, 1, interpolation, planes};
+        if (fused && !p.rasterFused[binned][planes].pipeline)
+            vk::createComputeProgram(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
                                      fusedSpec);
         // The binned raster pass that shades fresh tiles: binTiles_'s
         // constants with the same (12 is bins.comp's pass).
@@ -668,14 +704,14 @@ private:
 
     // The timestamps a frame writes (timer.h), at most: the start, fast
     // Phong's pass, then per band clear, background, tiles and band copy,
-    // vertex and shade per batch, per range setup, clip, args, bins, binned
+    // vertex, planes and shade per batch, per range setup, clip, args, bins, binned
     // and raster (rasterizeRange, recordBins), and the transparent layers'
     // passes (recordTransparency). A short count loses the frame's last
     // passes, and with them its time (timerRead then gives none).
     std::uint32_t timerMarks(std::size_t bands, bool fastPhong, bool transparent) const {
         const std::size_t perRange = 6, ranges = ranges_.size(), batches = geometry_.batches.size();
         const std::size_t layers = transparent ? 1 + kMaxTransparentLayers * (1 + batches + perRange * ranges) : 0;
-        return std::uint32_t(1 + (fastPhong ? 1 : 0) + bands * (4 + 2 * batches + perRange * ranges + layers));
+        return std::uint32_t(1 + (fastPhong ? 1 : 0) + bands * (4 + 3 * batches + perRange * ranges + layers));
     }
 
     // Binning of the range's unclipped items (bins.comp): the scan of the
@@ -719,9 +755,11 @@ private:
     // pairs: the shade pass is passes.shadePairs (shadesPairs); spans: the
     // setup pass is passes.setupSpans (rowSpans); fused: the raster pass is
     // passes.rasterFused (fusesShading); fusedBins: the binned raster pass is
-    // passes.binTilesFused (shadesBinnedTiles).
+    // passes.binTilesFused (shadesBinnedTiles); planes: the planes pass runs
+    // after each batch's vertex pass, the shade pass is passes.shadePlanes or shadePairsPlanes
+    // (usesPlanes), and the fused raster pass reads them too.
     void record(VkCommandBuffer cmd, const ModelPasses& passes, std::uint32_t band, bool wireframe,
-                bool startTimer, bool transparency, bool pairs, bool spans, bool fused, bool fusedBins) {
+                bool startTimer, bool transparency, bool pairs, bool spans, bool fused, bool fusedBins, bool planes) {
         const std::uint32_t bandFirst = band * bandRows_, bandRows = std::min(bandRows_, height_ - bandFirst);
         if (band == 0 && startTimer) vk::timerBegin(timer_, cmd);
         if (band > 0) // the previous band's shade writes and copy are done with these buffers
@@ -759,10 +797,16 @@ private:
                       batch.vertexCount);
                 passBarrier(cmd);
                 vk::timerMark(timer_, cmd, "vertex");
+                if (planes) { // the batch's planes, for the raster pass's fused tiles and the shade pass
+                    run1D(cmd, passes.planes, {batch.triangleCount, 0, 0, batch.firstTriangle, 0, bandFirst, bandRows},
+                          batch.triangleCount);
+                    passBarrier(cmd);
+                    vk::timerMark(timer_, cmd, "planes");
+                }
             }
 
             const vk::Program* raster = binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_;
-            if (fused) raster = &passes.rasterFused[binning() ? 1 : 0];
+            if (fused) raster = &passes.rasterFused[binning() ? 1 : 0][planes ? 1 : 0];
             const vk::Program* binTiles = nullptr;
             if (binning()) binTiles = fusedBins ? &passes.binTilesFused : &binTiles_[texelLoads() ? 1 : 0];
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
@@ -795,7 +839,9 @@ private:
                              b == 0 && !shadeByTiles() ? kShadeBackground : 0u, bandFirst, bandRows};
             if (shadeByTiles()) push.stride = maxGroupsX * kGroupSize1D; // the indirect dispatch's groups across
             vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-            const vk::Program& shade = pairs ? passes.shadePairs[wireframe] : passes.shade[wireframe];
+            const vk::Program& shade = planes ? (pairs ? passes.shadePairsPlanes : passes.shadePlanes)
+                                       : pairs  ? passes.shadePairs[wireframe]
+                                                : passes.shade[wireframe];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade.pipeline);
             if (shadeByTiles()) {
                 vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, shadeArgs));
@@ -1048,6 +1094,19 @@ private:
     // Binning's records (bins.comp), 48 bytes an item: as many as the work
     // list's items at most, grown to fit a frame's (refit), from a first
     // guess of every tile of the image twice.
+    // Every triangle's planes (usesPlanes), by global triangle index.
+    std::size_t planesBytes() const {
+        return std::max<std::size_t>(geometry_.triangleCount, 1) * kPlaneTexels * sizeof(glm::vec4);
+    }
+
+    void ensurePlanes() {
+        if (planes_.size >= planesBytes()) return;
+        vkDeviceWaitIdle(ctx_.device);
+        vk::destroyBuffer(planes_, ctx_);
+        descriptorsDirty_ = true;
+        vk::createBuffer(planes_, ctx_, planesBytes(), kTexelReadUsage, vk::MemoryUse::Device);
+    }
+
     void ensureRecords() {
         if (binRecords_.buffer) return;
         growRecords(std::min(workCapacity_, std::max<std::size_t>(65536, 2 * imageTiles_)));
@@ -1129,6 +1188,9 @@ private:
             b[kBindingBinRecords] = binRecords_.buffer ? &binRecords_ : &visibility_;
             b[kBindingBinRecordsTexels] = binRecords_.buffer ? &binRecords_ : &visibility_;
             b[kBindingTileItemsTexels] = &tileItems_;
+            // The planes, or the visibility buffer in their place until a frame uses them.
+            b[kBindingPlanes] = planes_.buffer ? &planes_ : &visibility_;
+            b[kBindingPlanesTexels] = planes_.buffer ? &planes_ : &visibility_;
             b[kBindingTileList] = &tileList_;
             b[kBindingHomogeneous] = &homogeneousList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;
@@ -1159,7 +1221,7 @@ private:
         if (ctx_.device) vkDeviceWaitIdle(ctx_.device);
         for (vk::Buffer* b : {&frame_, &counters_, &rangeCounts_, &lights_, &uniformLights_, &visibility_, &work_,
                               &color_, &clipList_, &image_, &tileFlags_, &tileItems_, &binRecords_, &tileList_,
-                              &homogeneousList_, &accum_,
+                              &homogeneousList_, &planes_, &accum_,
                               &layerKeys_, &prevKeys_,
                               &transparentList_, &peelState_, &peelArgs_})
             vk::destroyBuffer(*b, ctx_);
@@ -1169,7 +1231,9 @@ private:
             for (vk::Program* p :
                  {&m.vertex, &m.setup, &m.setupSpans, &m.setupBinning, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
-                  &m.peelSetup, &m.peelClip, &m.rasterFused[0], &m.rasterFused[1], &m.binTilesFused})
+                  &m.peelSetup, &m.peelClip, &m.rasterFused[0][0], &m.rasterFused[0][1], &m.rasterFused[1][0], &m.rasterFused[1][1],
+                  &m.binTilesFused, &m.planes,
+                  &m.shadePlanes, &m.shadePairsPlanes})
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();
         for (vk::Program* p :
@@ -1208,6 +1272,7 @@ private:
     // Transparency's lists (bindings.h): per triangle, per setup range (+ a found flag), per range's dispatch.
     vk::Buffer transparentList_, peelState_, peelArgs_;
     vk::Buffer homogeneousList_; // uint per pixel of a band (kBindingHomogeneous)
+    vk::Buffer planes_;          // kPlaneTexels vec4s per triangle (usesPlanes)
     vk::Buffer uniformLights_; // lights.h's uniform array: read by passes specialized to the light count
     std::uint32_t width_ = 0, height_ = 0;
     std::uint32_t bandRows_ = 0; // rows of a band (the last may have fewer)

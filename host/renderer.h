@@ -102,6 +102,16 @@ struct RendererOptions {
     // constant or flat shading, is a binned tile that no other pass reaches;
     // false keeps the keys (the same bits).
     bool fusedShading = true;
+    // Compute backend, with specializeModels: in frames of Gouraud or Phong
+    // shading alone with at least 24 pixels a triangle (no wireframe), the
+    // shade pass takes each pixel's intensity or normal and position from
+    // its triangle's planes, V0 + dV/dx x + dV/dy y, computed once per
+    // triangle (the lecture's incremental form of the same interpolation);
+    // false derives them at every pixel from the scanline's edge crossings
+    // (the lecture's form, the reference). The two round differently: the
+    // images agree to within a level of 8-bit sRGB at a small fraction of
+    // pixels, not bit for bit (README, "How a frame is made").
+    bool planes = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
     std::size_t maxBandRows = 0;
@@ -148,6 +158,7 @@ struct FrameStats {
     bool fusedShading = false;         // compute: lone tiles could be shaded by the raster pass (RendererOptions::fusedShading)
     bool fusedBinnedTiles = false;     // compute: fresh binned tiles could be shaded by the binned raster pass, too
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
+    bool planes = false;               // compute: the shade pass evaluated triangles' planes (RendererOptions::planes)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)
     // and how many of those fell back to exact Phong (docs/scene-format.md).

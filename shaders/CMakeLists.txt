@@ -8,6 +8,7 @@ vkshade_add_shaders(TARGET vkshade_shaders SOURCES
   bins.comp
   bins_fused.comp
   shade.comp
+  planes.comp
   facets.comp
   fastphong.comp
   tiles.comp

@@ -51,6 +51,8 @@ layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecords { uvec4 
 // pass with binning takes those only).
 layout(set = 0, binding = kBindingBinRecords, std430) buffer BinRecordWords { uint binRecordWords[]; };
 
+layout(set = 0, binding = kBindingPlanes, std430) buffer Planes { vec4 planes[]; };
+
 // The word of binRecordWords that holds entry j of the unbinned items' list.
 uint unbinnedItemWord(uint j) {
     return uint(binRecordWords.length()) - 1u - j;

@@ -54,6 +54,16 @@ VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 // second trip for a pair split between two triangles reads one colour.
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 64u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
+// The shade pass evaluates Gouraud's and Phong's planes (planes.comp) in
+// frames with at least this many pixels per triangle (the compute backend's
+// usesPlanes). The planes pass costs 15-45 ns a triangle on lavapipe (256K
+// triangles: 3.9 ms; 16K: 0.25-0.7), the planes save the shade pass about
+// 2-3 ns a covered pixel (16K triangles, Gouraud: 10.7 -> 7.4 ms at
+// 1920x1080, 38 -> 27 at 3840x2160): at 16 pixels a triangle (16K at
+// 512x512, the scenes at 512x512) the two were even in alternated runs, at
+// 32 (256K triangles at 3840x2160) the frame gained (Gouraud's shade pass
+// 45 -> 38 ms for the planes' 3.9).
+VKSHADE_CONST(uint, kPlaneMinPixelsPerTriangle, 24u);
 // Binning (bins.comp) in frames with at least this many pixels per triangle
 // (the compute backend's binning()): every triangle but the tiniest
 // (kBinningInPlacePixels) is cut into work items (setup.comp's kBinning),
@@ -217,7 +227,13 @@ VKSHADE_CONST(uint, kBindingBinRecords, 35u);
 VKSHADE_CONST(uint, kBindingBinRecordsTexels, 36u);
 VKSHADE_CONST(uint, kBindingTileItemsTexels, 37u); // R32UI over binding 34
 VKSHADE_CONST(uint, kBinsWord, 24u);               // Counters::bins.x's word (types.h checks it)
-VKSHADE_CONST(uint, kBindingCount, 38u);
+// Per triangle of a batch, in frames whose shade pass evaluates planes
+// (planes.comp, shading.h's kPlanes): kPlaneTexels vec4s (shading.h's
+// loadTriangle says which holds what); and the same as an RGBA32UI view.
+VKSHADE_CONST(uint, kBindingPlanes, 38u);
+VKSHADE_CONST(uint, kBindingPlanesTexels, 39u);
+VKSHADE_CONST(uint, kPlaneTexels, 7u);
+VKSHADE_CONST(uint, kBindingCount, 40u);
 // Transparent surfaces composited in front of the opaque one, nearest first;
 // those beyond are left out.
 VKSHADE_CONST(uint, kMaxTransparentLayers, 8u);

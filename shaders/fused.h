@@ -25,6 +25,10 @@ layout(constant_id = 16) const uint kShadeInterpolation = kEitherInterpolation;
 // without it; Phong 37.0-41.2 -> 31.4-36.1); a branch in the walk that
 // listed the pixel for the homogeneous pass instead cost as much.
 const bool kDeferHomogeneous = true, kPair = false, kWireframe = false;
+// Specialization constant 17: shading.h's kPlanes, as the frame's shade pass
+// (the compute backend's usesPlanes), so that a tile gives the same bits
+// whichever pass shades it.
+layout(constant_id = 17) const bool kPlanes = false;
 
 #include "shading.h"
 

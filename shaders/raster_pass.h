@@ -48,7 +48,7 @@ TriangleData gFused;
 // once for the row's pixels, where the model interpolates.
 RowCrossings fusedRow(int y) {
     RowCrossings row;
-    if (frameMayInterpolate()) row = rowCrossings(gFused, float(y) + 0.5);
+    if (frameMayInterpolate() && !kPlanes) row = rowCrossings(gFused, float(y) + 0.5);
     return row;
 }
 

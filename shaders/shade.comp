@@ -17,6 +17,14 @@ layout(constant_id = 7) const bool kWireframe = false;
 // the mode, screen interpolation pays for perspective's divisions too.
 layout(constant_id = 12) const uint kShadeInterpolation = kEitherInterpolation;
 
+// Specialization constant 14: Gouraud and Phong from the triangle's planes
+// (planes.comp; shading.h's kPlanes), set only for a covered-tile pass
+// (kDeferHomogeneous) of one of those models without the overlay (the
+// compute backend's usesPlanes). (A constant, not an expression of the
+// others: glslang 11 evaluates such a global's && at its first use, in one
+// function, and the SPIR-V fails validation.)
+layout(constant_id = 14) const bool kPlanes = false;
+
 // The covered-tile pass has no homogeneous interpolation code (lavapipe
 // would pay for it at every pixel: Gouraud's shade pass at 1920x1080 took
 // 14.3 ms with it, 12.5 without); it lists the pixels that need it

@@ -8,7 +8,10 @@
 // themselves, the corners carrying (1, 0, 0), (0, 1, 0) and (0, 0, 1).
 // The includer declares the pass's constants first: kShadeInterpolation (the
 // interpolation mode, or kEitherInterpolation: read from the frame),
-// kDeferHomogeneous, kPair and kWireframe.
+// kDeferHomogeneous, kPair, kWireframe and kPlanes (Gouraud and Phong from
+// the triangle's planes, planes.comp, in the incremental form of
+// interpolation.h, instead of from its corners: a pass that defers, for one
+// of those two models, without the overlay).
 #ifndef VKSHADE_SHADING_H
 #define VKSHADE_SHADING_H
 
@@ -103,16 +106,38 @@ bool frameMayInterpolate() {
 // What shading a triangle's pixels reads from memory, read once for all the
 // pixels of that triangle an invocation shades: its corners (clip position and
 // the value each carries) when the model interpolates or the wireframe is on.
+// With kPlanes, its planes instead of the corners (planes.comp writes them):
+// plane0 = (x0, y0, 1/w at p0, d(1/w)/dx), plane1 = (a at p0, d(1/w)/dy),
+// plane2 = (da/dx, 1 where the planes hold, else 0), plane3 = (da/dy, the
+// draw item's bits), plane4-6 = b at p0, db/dx, db/dy (Phong's position);
+// a and b are divided by w in perspective mode, as the corners' are.
 struct TriangleData {
     uvec4 tri;
     ItemGpu m;
     uint shading;
     vec4 c0, c1, c2;
     Varying A0, A1, A2;
+    vec4 plane0, plane1, plane2, plane3, plane4, plane5, plane6;
 };
 
 TriangleData loadTriangle(uint t) {
     TriangleData d;
+    if (kPlanes) { // the draw item from the planes: no triangle read
+        uint g = push.base + t; // the planes are by global index
+        d.plane0 = planeAt(g, 0u);
+        d.plane1 = planeAt(g, 1u);
+        d.plane2 = planeAt(g, 2u);
+        d.plane3 = planeAt(g, 3u);
+        if (frameMayUse(kShadingPhong)) {
+            d.plane4 = planeAt(g, 4u);
+            d.plane5 = planeAt(g, 5u);
+            d.plane6 = planeAt(g, 6u);
+        }
+        d.tri = uvec4(0u, 0u, 0u, floatBitsToUint(d.plane3.w));
+        d.m = itemAt(d.tri.w);
+        d.shading = itemModel(d.m);
+        return d;
+    }
     const bool mayInterpolate = frameMayInterpolate();
     // Without corners only the draw item is read (from the storage buffer,
     // one component, not four; a texel fetch reads the whole texel at once).
@@ -189,6 +214,26 @@ Varying pixelValue(TriangleData d, RowCrossings c, ivec2 pixel, out bool homogen
     return r;
 }
 
+// The value at a pixel centre from the triangle's planes (kPlanes); fails
+// (homogeneous: the pixel is left to the homogeneous pass, which takes the
+// corners) where the planes do not hold: a corner at or behind the eye, or
+// a thin triangle (interpolation.h's planeWellConditioned).
+Varying planePixelValue(TriangleData d, ivec2 pixel, out bool homogeneous) {
+    vec2 q = vec2(pixel) + 0.5 - d.plane0.xy;
+    Varying r;
+    r.a = planeValue(d.plane1.xyz, d.plane2.xyz, d.plane3.xyz, q);
+    r.b = vec3(0.0);
+    if (frameMayUse(kShadingPhong)) r.b = planeValue(d.plane4.xyz, d.plane5.xyz, d.plane6.xyz, q);
+    r.w = 1.0;
+    if (perspectiveMode()) {
+        r.w = planeValue(d.plane0.z, d.plane0.w, d.plane1.w, q);
+        r.a /= r.w;
+        r.b /= r.w;
+    }
+    homogeneous = d.plane2.w == 0.0;
+    return r;
+}
+
 // The colours of triangle d at pixel p0 and (kPair) p1, with their visibility
 // keys; h0, h1: the pixel is left to the homogeneous pass. rowGiven (a
 // constant at each call): `given` holds rowCrossings of p0's row, which a
@@ -233,9 +278,15 @@ void shadeTriangleRow(TriangleData d, RowCrossings given, bool rowGiven, uint64_
     if (mayInterpolate) {
         for (uint once = 0u; once < interpolated; ++once) {
             // A pair's pixels are neighbours in one row: its edge crossings serve both.
-            RowCrossings row = rowGiven ? given : rowCrossings(d, float(p0.y) + 0.5);
-            Varying v0 = pixelValue(d, row, p0, h0), v1;
-            if (kPair) v1 = pixelValue(d, row, p1, h1);
+            Varying v0, v1;
+            if (kPlanes) {
+                v0 = planePixelValue(d, p0, h0);
+                if (kPair) v1 = planePixelValue(d, p1, h1);
+            } else {
+                RowCrossings row = rowGiven ? given : rowCrossings(d, float(p0.y) + 0.5);
+                v0 = pixelValue(d, row, p0, h0);
+                if (kPair) v1 = pixelValue(d, row, p1, h1);
+            }
             if (shading == kShadingGouraud) {
                 color0 = v0.a;
                 color1 = v1.a;

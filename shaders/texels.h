@@ -22,6 +22,7 @@ layout(set = 0, binding = kBindingPositionsTexels) uniform usamplerBuffer positi
 layout(set = 0, binding = kBindingFaceColorTexels) uniform usamplerBuffer faceColorTexels;
 layout(set = 0, binding = kBindingTileListTexels) uniform usamplerBuffer tileListTexels;
 layout(set = 0, binding = kBindingCountersTexels) uniform usamplerBuffer countersTexels;
+layout(set = 0, binding = kBindingPlanesTexels) uniform usamplerBuffer planesTexels;
 
 uint64_t keyAt(uint pixel) {
     return kTexelLoads ? pack64(texel(visibilityTexels, pixel).xy) : visibility[pixel];
@@ -64,6 +65,12 @@ vec4 positionAt(uint v) {
 
 vec4 faceColorAt(uint t) {
     return kTexelLoads ? uintBitsToFloat(texel(faceColorTexels, t)) : faceColor[t];
+}
+
+// Texel k of triangle t's planes (planes.comp; t global).
+vec4 planeAt(uint t, uint k) {
+    uint i = kPlaneTexels * t + k;
+    return kTexelLoads ? uintBitsToFloat(texel(planesTexels, i)) : planes[i];
 }
 
 // The covered tiles' list and count (written by tiles.comp before the shade pass).

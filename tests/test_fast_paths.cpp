@@ -4,7 +4,9 @@
 // raster backend's storage-buffer light pipelines (more than the
 // kMaxUniformLights lights its usual ones read through their texel view) must
 // agree with the compute backend like its usual ones.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -47,6 +49,27 @@ std::unique_ptr<Renderer> referenceRenderer() {
     o.validation = true;
     o.specializeModels = false;
     return std::make_unique<Renderer>(o);
+}
+
+// A compute renderer of the fast path in batches of `batchTriangles` and,
+// unless 0, bands of `bandRows` rows.
+std::unique_ptr<Renderer> splitRenderer(std::size_t batchTriangles, std::size_t bandRows) {
+    RendererOptions o;
+    o.validation = true;
+    o.maxBatchTriangles = batchTriangles;
+    o.maxBandRows = bandRows;
+    return std::make_unique<Renderer>(o);
+}
+
+// The fast path with Gouraud's and Phong's values from the edge crossings at
+// every pixel (RendererOptions::planes off), as the reference passes take
+// them: what the tests of the other fast paths compare bit for bit with the
+// reference (PlanesAgreeWithTheEdgeScanlineForm tests the planes).
+RendererOptions edgeCrossingOptions() {
+    RendererOptions o;
+    o.validation = true;
+    o.planes = false;
+    return o;
 }
 
 TEST(FastPaths, ModelSpecializedPassesGiveTheReferenceBits) {
@@ -131,7 +154,7 @@ Scene sphereScene(int width, int height, Shading model, Interpolation interpolat
 TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
+    Renderer fast(edgeCrossingOptions());
     for (Shading model : {Shading::Constant, Shading::Flat, Shading::Gouraud, Shading::Normals, Shading::Depth,
                           Shading::Triangles})
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective})
@@ -173,8 +196,7 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
 TEST(FastPaths, RowSpansGiveTheReferenceBits) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
-    RendererOptions o;
-    o.validation = true;
+    RendererOptions o = edgeCrossingOptions();
     o.binning = false;
     Renderer fast(o);
     for (std::size_t triangles : {600, 2400}) {
@@ -249,8 +271,7 @@ BigScene bigScene(const MeshPart& big, std::size_t sphereTriangles, int width, i
 void expectReferenceBits(const MeshPart& big, std::size_t sphereTriangles, int width, int height,
                          std::size_t batchTriangles, const std::function<void(const Renderer&)>& check) {
     for (bool split : {false, true}) {
-        RendererOptions o;
-        o.validation = true;
+        RendererOptions o = edgeCrossingOptions();
         o.maxBatchTriangles = split ? batchTriangles : 0;
         o.maxBandRows = split ? 40 : 0;
         Renderer fast(o);
@@ -322,8 +343,7 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 // without (one more small sphere: fewer pixels a triangle), and Phong with
 // every lighting feature and with more lights than the unrolled loop takes.
 TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
-    RendererOptions o;
-    o.validation = true;
+    RendererOptions o = edgeCrossingOptions();
     Renderer fast(o);
     o.fusedShading = false;
     Renderer keys(o);
@@ -385,6 +405,89 @@ TEST(FastPaths, FusedTilesGiveTheReferenceBits) {
     EXPECT_FALSE(batched.stats().fusedShading);
     EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes, in batches";
     expectNoValidationMessages({&reference, &fast, &keys, &batched});
+}
+
+// Per 8-bit sRGB channel of a against b: the largest difference in levels
+// and the pixels where any channel differs at all.
+struct LevelDifference {
+    int most = 0;
+    std::size_t pixels = 0;
+};
+LevelDifference levelDifference(const Image& a, const Image& b) {
+    const std::vector<std::uint8_t> ea = toSrgb8(a), eb = toSrgb8(b);
+    LevelDifference d;
+    for (std::size_t i = 0; i < ea.size(); i += 3) {
+        int most = 0;
+        for (std::size_t c = 0; c < 3; ++c) most = std::max(most, std::abs(int(ea[i + c]) - int(eb[i + c])));
+        d.most = std::max(d.most, most);
+        d.pixels += most > 0;
+    }
+    return d;
+}
+
+// Gouraud and Phong from each triangle's planes (planes.comp, the lecture's
+// incremental form: V0 + dV/dx x + dV/dy y) against the reference passes'
+// edge crossings and scanline: the same linear function, rounded
+// differently, so in 8-bit sRGB no channel may differ by more than a level
+// and at most 1 % of the covered pixels at all; in both interpolations, in
+// pixel pairs (Gouraud) and single pixels (Phong), in frames that bin and
+// that do not, in batches, with a point and a spot light, a backdrop of two
+// triangles of 30,000 pixels and a sphere's of a few dozen, and the
+// triangle with a corner behind the eye (no window-space corners, no
+// planes: the homogeneous pass). Then triangles too thin for planes
+// (interpolation.h's planeWellConditioned): their pixels keep the edge
+// crossings, the reference bits.
+TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    std::unique_ptr<Renderer> batchedOwner = splitRenderer(20, 0);
+    Renderer& batched = *batchedOwner;
+    // About 1,400 and 27 pixels a triangle (planes from 24, binning from 32).
+    for (std::size_t sphere : {48, 2800})
+        for (Shading model : {Shading::Gouraud, Shading::Phong})
+            for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+                SCOPED_TRACE(std::string(toString(model)) + (sphere > 48 ? " unbinned" : " binned") +
+                             (interpolation == Interpolation::Screen ? " screen" : " perspective"));
+                BigScene b = bigScene(bigTriangles(true), sphere, 321, 241, model);
+                b.scene.interpolation = interpolation;
+                b.scene.lights.push_back(spotLight());
+                auto [expected, image] = renderBoth(reference, fast, b.scene, b.geometry);
+                EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
+                EXPECT_EQ(fast.stats().binning, sphere == 48);
+                EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud && sphere == 48);
+                EXPECT_FALSE(reference.stats().planes);
+                const LevelDifference d = levelDifference(image, expected);
+                EXPECT_LE(d.most, 1) << "a channel more than one level from the edge-scanline form";
+                EXPECT_LE(d.pixels, image.pixels.size() / 100) << d.pixels << " pixels differ";
+                EXPECT_GT(differingPixels(image, expected), 0u) << "no bit differs: are the planes used?";
+                batched.upload(b.geometry);
+                Image parts = batched.render(frameFromScene(b.scene, b.geometry));
+                EXPECT_GT(batched.stats().batches, 1u);
+                EXPECT_TRUE(batched.stats().planes);
+                EXPECT_EQ(differingPixels(parts, image), 0u) << "pixels that differ in batches";
+            }
+    // Slivers a third of a pixel tall and 230 wide (det / longest edge
+    // squared about 1/700) in a frame of planes.
+    MeshPart slivers;
+    for (std::uint32_t k = 0; k < 40; ++k) {
+        const float y = -0.9f + 0.045f * float(k);
+        const std::uint32_t v = std::uint32_t(slivers.positions.size());
+        slivers.positions.insert(slivers.positions.end(), {{-1.4f, y, 0.0f}, {1.4f, y, 0.3f}, {1.4f, y + 0.008f, 0.3f}});
+        slivers.triangles.push_back({v, v + 1, v + 2});
+    }
+    for (Shading model : {Shading::Gouraud, Shading::Phong}) {
+        SCOPED_TRACE(std::string(toString(model)) + ", slivers");
+        Scene s = basicScene(256, 192, {0.0f, 0.0f, 3.0f});
+        addObject(s, model);
+        s.lights.push_back(spotLight());
+        const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(slivers)});
+        auto [expected, image] = renderBoth(reference, fast, s, g);
+        EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
+        EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test: the slivers cover little";
+        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+    }
+    expectNoValidationMessages({&reference, &fast, &batched});
 }
 
 // The world point of the plane z = 0 that the scene's camera puts at window
@@ -452,7 +555,7 @@ TEST(FastPaths, RowSpansKeepTheCentresOnFarReachingEdges) {
 TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
+    Renderer fast(edgeCrossingOptions());
     for (Shading model : {Shading::Gouraud, Shading::Phong})
         for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
             SCOPED_TRACE(std::string(toString(model)) +
@@ -493,11 +596,8 @@ TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
-    RendererOptions o;
-    o.validation = true;
-    o.maxBatchTriangles = 700;
-    o.maxBandRows = 40;
-    Renderer split(o);
+    std::unique_ptr<Renderer> splitOwner = splitRenderer(700, 40);
+    Renderer& split = *splitOwner;
     const MeshPart sphere = makeSphereWithTriangles(1000);
     for (Shading model : {Shading::Triangles, Shading::Constant, Shading::Flat}) {
         SCOPED_TRACE(toString(model));

@@ -1,6 +1,7 @@
 // The lecture's edge and scanline formulas (shaders/interpolation.h, the code
 // the shade pass runs) against hand-computed values.
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -82,6 +83,48 @@ TEST(Interpolation, EdgeThenScanlineIsTheLinearFunction) {
         double expected = v[0] + a * (xp - x[0]) + b * (ys - y[0]);
         EXPECT_NEAR(ip, expected, 2e-3) << "trial " << trial;
     }
+}
+
+TEST(Interpolation, PlanesGiveTheEdgeScanlineValues) {
+    // The incremental form (planeGradientX/Y, planeValue) of the same seeded
+    // triangles: at points inside each well-conditioned one, within 1e-5 of
+    // the plane in double (the edge-scanline form above is allowed 2e-3);
+    // thin and degenerate triangles are not well-conditioned.
+    std::mt19937 rng{1337};
+    std::uniform_real_distribution<float> coord(0.0f, 4000.0f), val(-1.0f, 1.0f), u(0.0f, 1.0f);
+    int checked = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const vec2 p[3] = {{coord(rng), coord(rng)}, {coord(rng), coord(rng)}, {coord(rng), coord(rng)}};
+        const vec3 v[3] = {vec3(val(rng), val(rng), val(rng)), vec3(val(rng), val(rng), val(rng)),
+                           vec3(val(rng), val(rng), val(rng))};
+        const vec2 e1 = p[1] - p[0], e2 = p[2] - p[0];
+        const float det = planeDeterminant(e1, e2);
+        if (!planeWellConditioned(e1, e2, det)) continue;
+        const vec3 dx = planeGradientX(v[1] - v[0], v[2] - v[0], e1, e2, det);
+        const vec3 dy = planeGradientY(v[1] - v[0], v[2] - v[0], e1, e2, det);
+        // A point inside: barycentric weights (a, b, 1 - a - b).
+        float a = u(rng), b = u(rng);
+        if (a + b > 1.0f) a = 1.0f - a, b = 1.0f - b;
+        const glm::dvec2 q = glm::dvec2(e1) * double(a) + glm::dvec2(e2) * double(b);
+        const vec3 got = planeValue(v[0], dx, dy, vec2(q));
+        for (int c = 0; c < 3; ++c) {
+            const double expected = v[0][c] + a * double(v[1][c] - v[0][c]) + b * double(v[2][c] - v[0][c]);
+            EXPECT_NEAR(got[c], expected, 1e-5) << "trial " << trial;
+        }
+        ++checked;
+    }
+    EXPECT_GT(checked, 1500);
+    // A sliver (height 1 over 300), a triangle of three collinear corners,
+    // one of coincident corners, one beyond float range.
+    for (auto [a, b, c] : {std::tuple{vec2(0, 0), vec2(300, 0), vec2(300, 1)},
+                           std::tuple{vec2(0, 0), vec2(100, 50), vec2(200, 100)},
+                           std::tuple{vec2(5, 5), vec2(5, 5), vec2(9, 1)},
+                           std::tuple{vec2(0, 0), vec2(3e38f, 0), vec2(0, 3e38f)}}) {
+        const float det = planeDeterminant(b - a, c - a);
+        EXPECT_FALSE(planeWellConditioned(b - a, c - a, det)) << a.x << "," << a.y << " " << b.x << " " << c.x;
+    }
+    // A right triangle of 1/200 aspect ratio still is.
+    EXPECT_TRUE(planeWellConditioned(vec2(200, 0), vec2(0, 1), planeDeterminant(vec2(200, 0), vec2(0, 1))));
 }
 
 } // namespace

@@ -102,13 +102,15 @@ TEST(Properties, FlatGivesOneColourPerFacet) {
     for (const glm::vec4& px : img.pixels)
         if (glm::vec3(px) != scene.background) colours.insert({px.r, px.g, px.b});
     EXPECT_EQ(colours.size(), 2u);
-    // The same scene in Gouraud has many.
+    // The same scene in Gouraud has many: a colour a column at least (the
+    // corners on the ridge get the same intensity, so the second facet's
+    // intensity changes along x only).
     scene.objects[0].shading = Shading::Gouraud;
     g = buildGeometry(scene, std::vector<Mesh>{meshOf(p)});
     Image smooth = renderGpu(scene, g);
     colours.clear();
     for (const glm::vec4& px : smooth.pixels) colours.insert({px.r, px.g, px.b});
-    EXPECT_GT(colours.size(), 100u);
+    EXPECT_GT(colours.size(), 50u);
 }
 
 TEST(Properties, GouraudIsLinearAlongAScanline) {
