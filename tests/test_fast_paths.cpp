@@ -429,10 +429,10 @@ LevelDifference levelDifference(const Image& a, const Image& b) {
 // incremental form: V0 + dV/dx x + dV/dy y) against the reference passes'
 // edge crossings and scanline: the same linear function, rounded
 // differently, so in 8-bit sRGB no channel may differ by more than a level
-// and at most 1 % of the covered pixels at all; in both interpolations, in
-// pixel pairs (Gouraud) and single pixels (Phong), in frames that bin and
-// that do not, in batches, with a point and a spot light, a backdrop of two
-// triangles of 30,000 pixels and a sphere's of a few dozen, and the
+// and at most 1 % of the pixels at all; in both interpolations, in pixel
+// pairs (Gouraud) and single pixels (Phong), in frames that bin and that do
+// not, the same bits in batches and bands, with a point and a spot light, a
+// backdrop of two triangles of 30,000 pixels, a sphere's of a few dozen, the
 // triangle with a corner behind the eye (no window-space corners, no
 // planes: the homogeneous pass). Then triangles too thin for planes
 // (interpolation.h's planeWellConditioned): their pixels keep the edge
@@ -441,7 +441,7 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
     Renderer& fast = rendererFor(Backend::Compute);
-    std::unique_ptr<Renderer> batchedOwner = splitRenderer(20, 0);
+    std::unique_ptr<Renderer> batchedOwner = splitRenderer(20, 40);
     Renderer& batched = *batchedOwner;
     // About 1,400 and 27 pixels a triangle (planes from 24, binning from 32).
     for (std::size_t sphere : {48, 2800})
@@ -464,8 +464,9 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
                 batched.upload(b.geometry);
                 Image parts = batched.render(frameFromScene(b.scene, b.geometry));
                 EXPECT_GT(batched.stats().batches, 1u);
+                EXPECT_GT(batched.stats().bands, 1u);
                 EXPECT_TRUE(batched.stats().planes);
-                EXPECT_EQ(differingPixels(parts, image), 0u) << "pixels that differ in batches";
+                EXPECT_EQ(differingPixels(parts, image), 0u) << "pixels that differ in batches and bands";
             }
     // Slivers a third of a pixel tall and 230 wide (det / longest edge
     // squared about 1/700) in a frame of planes.
