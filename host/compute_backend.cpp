@@ -155,6 +155,7 @@ public:
     void upload(const Geometry& geometry) override {
         vkDeviceWaitIdle(ctx_.device);
         vk::destroyBuffer(clipList_, ctx_); // sized for the new ranges at the next frame
+        vk::destroyBuffer(planes_, ctx_);   // the old geometry's, made again by a frame that needs them
         uploadGeometry(geometry_, ctx_, pool_, geometry, GeometryUse::Compute, split_.maxBatchTriangles);
         sizeFastPhong(fastPhong_, ctx_, geometry_.triangleCount);
         vk::allocateSets(layout_, ctx_, std::uint32_t(geometry_.batches.size()));
@@ -1091,9 +1092,6 @@ private:
                           std::max<std::size_t>({65536, geometry_.triangleCount / 4 + 2 * imageTiles_, workCapacity_})));
     }
 
-    // Binning's records (bins.comp), 48 bytes an item: as many as the work
-    // list's items at most, grown to fit a frame's (refit), from a first
-    // guess of every tile of the image twice.
     // Every triangle's planes (usesPlanes), by global triangle index.
     std::size_t planesBytes() const {
         return std::max<std::size_t>(geometry_.triangleCount, 1) * kPlaneTexels * sizeof(glm::vec4);
@@ -1107,6 +1105,9 @@ private:
         vk::createBuffer(planes_, ctx_, planesBytes(), kTexelReadUsage, vk::MemoryUse::Device);
     }
 
+    // Binning's records (bins.comp), 48 bytes an item: as many as the work
+    // list's items at most, grown to fit a frame's (refit), from a first
+    // guess of every tile of the image twice.
     void ensureRecords() {
         if (binRecords_.buffer) return;
         growRecords(std::min(workCapacity_, std::max<std::size_t>(65536, 2 * imageTiles_)));
@@ -1184,13 +1185,15 @@ private:
             b[kBindingUniformLights] = &uniformLights_;
             b[kBindingTileFlags] = &tileFlags_;
             b[kBindingTileItems] = &tileItems_;
-            // Binning's records, or the visibility buffer in their place until a frame bins.
-            b[kBindingBinRecords] = binRecords_.buffer ? &binRecords_ : &visibility_;
-            b[kBindingBinRecordsTexels] = binRecords_.buffer ? &binRecords_ : &visibility_;
+            // Binning's records and the planes, or the batch's triangles in
+            // their place until a frame needs them: a buffer of whole 16-byte
+            // texels (the visibility buffer of an odd pixel count is not,
+            // and a view short of its buffer turns the texel loads off).
+            b[kBindingBinRecords] = binRecords_.buffer ? &binRecords_ : &batch.triangles;
+            b[kBindingBinRecordsTexels] = binRecords_.buffer ? &binRecords_ : &batch.triangles;
             b[kBindingTileItemsTexels] = &tileItems_;
-            // The planes, or the visibility buffer in their place until a frame uses them.
-            b[kBindingPlanes] = planes_.buffer ? &planes_ : &visibility_;
-            b[kBindingPlanesTexels] = planes_.buffer ? &planes_ : &visibility_;
+            b[kBindingPlanes] = planes_.buffer ? &planes_ : &batch.triangles;
+            b[kBindingPlanesTexels] = planes_.buffer ? &planes_ : &batch.triangles;
             b[kBindingTileList] = &tileList_;
             b[kBindingHomogeneous] = &homogeneousList_;
             b[kBindingFastPhong] = &fastPhong_.buffer;

@@ -93,12 +93,12 @@ VKSHADE_FN float planeValue(float v0, float dx, float dy, vec2 q) {
 // Whether a triangle is fat enough for its planes: |det| at least
 // kPlaneMinSine of its longest edge squared (det = |e1| |e2| sin(angle at p0),
 // so this bounds the sine of its smallest angle from below, up to a factor of
-// 2), and finite.
+// 2), not zero, and finite.
 VKSHADE_FN bool planeWellConditioned(vec2 e1, vec2 e2, float det) {
     const float kPlaneMinSine = 1.0f / 256.0f;
     vec2 e3 = e2 - e1;
     float longest = max(e1.x * e1.x + e1.y * e1.y, max(e2.x * e2.x + e2.y * e2.y, e3.x * e3.x + e3.y * e3.y));
-    return abs(det) >= kPlaneMinSine * longest && abs(det) < 3.0e38f && longest < 3.0e38f;
+    return abs(det) > 0.0f && abs(det) >= kPlaneMinSine * longest && abs(det) < 3.0e38f && longest < 3.0e38f;
 }
 
 #ifdef __cplusplus

@@ -27,14 +27,24 @@ void main() {
     uvec4 tri = triangleAt(t);
     uint shading = itemModel(itemAt(tri.w));
     bool perspective = perspectiveMode();
-    vec4 c0 = vertexClipAt(tri.x), c1 = vertexClipAt(tri.y), c2 = vertexClipAt(tri.z);
-    Corner k0 = corner(c0, cornerValue(tri.x, vec3(1, 0, 0), shading), perspective);
-    Corner k1 = corner(c1, cornerValue(tri.y, vec3(0, 1, 0), shading), perspective);
-    Corner k2 = corner(c2, cornerValue(tri.z, vec3(0, 0, 1), shading), perspective);
+    // The planes start from the corner farthest from the eye (the largest
+    // w): a corner just in front of the eye, which the clip pass cuts off,
+    // has huge V/w and 1/w, which the gradients would have to cancel at
+    // every pixel; the order of the corners changes nothing else.
+    uvec3 v = tri.xyz;
+    vec4 w = vec4(vertexClipAt(v.x).w, vertexClipAt(v.y).w, vertexClipAt(v.z).w, 0.0);
+    if (w.y > w.x && w.y >= w.z) v = v.yzx;
+    else if (w.z > w.x && w.z > w.y) v = v.zxy;
+    vec4 c0 = vertexClipAt(v.x), c1 = vertexClipAt(v.y), c2 = vertexClipAt(v.z);
+    Corner k0 = corner(c0, cornerValue(v.x, vec3(1, 0, 0), shading), perspective);
+    Corner k1 = corner(c1, cornerValue(v.y, vec3(0, 1, 0), shading), perspective);
+    Corner k2 = corner(c2, cornerValue(v.z, vec3(0, 0, 1), shading), perspective);
     vec2 e1 = k1.win - k0.win, e2 = k2.win - k0.win;
     float det = planeDeterminant(e1, e2);
     bool holds = c0.w > 0.0 && c1.w > 0.0 && c2.w > 0.0 && planeWellConditioned(e1, e2, det);
-    // A record that does not hold still gets finite values (they are unused).
+    // A record that does not hold is never evaluated (plane2.w = 0 sends its
+    // pixels to the homogeneous pass); det = 1 spares it a division by zero,
+    // though a corner at w = 0 leaves its values infinite or NaN.
     det = holds ? det : 1.0;
     Varying d1, d2; // V1 - V0, V2 - V0
     d1.a = k1.v.a - k0.v.a;

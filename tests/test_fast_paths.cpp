@@ -130,8 +130,11 @@ TEST(FastPaths, PixelsLeftToTheHomogeneousPassGiveTheReferenceBits) {
             auto [expected, image] = renderBoth(reference, fast, s, g);
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
             EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test";
-            // Two triangles: the pixel pairs, for the models that take them.
+            // Two triangles: the pixel pairs, for the models that take them,
+            // and the planes, whose triangles with a corner behind the eye
+            // leave their pixels to the homogeneous pass too.
             EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud || model == Shading::Normals);
+            EXPECT_EQ(fast.stats().planes, model == Shading::Gouraud || model == Shading::Phong);
         }
     expectNoValidationMessages({&reference, &fast});
 }
@@ -434,9 +437,9 @@ LevelDifference levelDifference(const Image& a, const Image& b) {
 // not, the same bits in batches and bands, with a point and a spot light, a
 // backdrop of two triangles of 30,000 pixels, a sphere's of a few dozen, the
 // triangle with a corner behind the eye (no window-space corners, no
-// planes: the homogeneous pass). Then triangles too thin for planes
-// (interpolation.h's planeWellConditioned): their pixels keep the edge
-// crossings, the reference bits.
+// planes: the homogeneous pass); a triangle the near plane cuts. Then
+// triangles too thin for planes (interpolation.h's planeWellConditioned):
+// their pixels keep the edge crossings, the reference bits.
 TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
     std::unique_ptr<Renderer> owner = referenceRenderer();
     Renderer& reference = *owner;
@@ -454,6 +457,7 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
                 b.scene.lights.push_back(spotLight());
                 auto [expected, image] = renderBoth(reference, fast, b.scene, b.geometry);
                 EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
+                EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: no fused tiles (which read the planes)";
                 EXPECT_EQ(fast.stats().binning, sphere == 48);
                 EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud && sphere == 48);
                 EXPECT_FALSE(reference.stats().planes);
@@ -467,26 +471,52 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
                 EXPECT_GT(batched.stats().bands, 1u);
                 EXPECT_TRUE(batched.stats().planes);
                 EXPECT_EQ(differingPixels(parts, image), 0u) << "pixels that differ in batches and bands";
+                const std::vector<PassTime>& passes = batched.stats().passes; // every pass timed, planes too
+                ASSERT_GE(passes.size(), 2u) << "no pass times (or the timer ran out of timestamps)";
+                EXPECT_EQ(passes[passes.size() - 2].name, "band copy");
             }
-    // Slivers a third of a pixel tall and 230 wide (det / longest edge
-    // squared about 1/700) in a frame of planes.
+    // A triangle with a corner between the eye and the near plane (0.05
+    // from the eye: the clip pass cuts it, and its planes start from the
+    // farthest corner), in both models and interpolations.
+    MeshPart nearCut;
+    nearCut.positions = {{-1.5f, -1.0f, -1.0f}, {1.5f, -0.8f, -1.0f}, {0.2f, 0.6f, 2.95f}};
+    nearCut.triangles = {{0, 1, 2}};
+    // `part` alone at 256x192 with a point and a spot light, in both renderers.
+    auto renderPart = [&](const MeshPart& part, Shading model, Interpolation interpolation) {
+        Scene s = basicScene(256, 192, {0.0f, 0.0f, 3.0f});
+        s.interpolation = interpolation;
+        addObject(s, model);
+        s.lights.push_back(spotLight());
+        const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(part)});
+        Renders r = renderBoth(reference, fast, s, g);
+        EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
+        return std::pair{r, countNonBackground(r.image, s.background)};
+    };
+    for (Shading model : {Shading::Gouraud, Shading::Phong})
+        for (Interpolation interpolation : {Interpolation::Screen, Interpolation::Perspective}) {
+            SCOPED_TRACE(std::string(toString(model)) + ", cut by the near plane" +
+                         (interpolation == Interpolation::Screen ? ", screen" : ", perspective"));
+            auto [r, covered] = renderPart(nearCut, model, interpolation);
+            EXPECT_GT(covered, 10000u) << "not a valuable test: little covered";
+            const LevelDifference d = levelDifference(r.image, r.expected);
+            EXPECT_LE(d.most, 1) << "a channel more than one level from the edge-scanline form";
+            EXPECT_LE(d.pixels, r.image.pixels.size() / 100) << d.pixels << " pixels differ";
+        }
+    // Slivers about a third of a pixel tall at their thick end and 228
+    // wide (det / longest edge squared about 1/660, the limit 1/256) in a
+    // frame of planes.
     MeshPart slivers;
     for (std::uint32_t k = 0; k < 40; ++k) {
         const float y = -0.9f + 0.045f * float(k);
         const std::uint32_t v = std::uint32_t(slivers.positions.size());
-        slivers.positions.insert(slivers.positions.end(), {{-1.4f, y, 0.0f}, {1.4f, y, 0.3f}, {1.4f, y + 0.008f, 0.3f}});
+        slivers.positions.insert(slivers.positions.end(), {{-1.4f, y, 0.0f}, {1.4f, y, 0.3f}, {1.4f, y + 0.004f, 0.3f}});
         slivers.triangles.push_back({v, v + 1, v + 2});
     }
     for (Shading model : {Shading::Gouraud, Shading::Phong}) {
         SCOPED_TRACE(std::string(toString(model)) + ", slivers");
-        Scene s = basicScene(256, 192, {0.0f, 0.0f, 3.0f});
-        addObject(s, model);
-        s.lights.push_back(spotLight());
-        const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(slivers)});
-        auto [expected, image] = renderBoth(reference, fast, s, g);
-        EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
-        EXPECT_GT(countNonBackground(image, s.background), 1000u) << "not a valuable test: the slivers cover little";
-        EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+        auto [r, covered] = renderPart(slivers, model, Interpolation::Screen);
+        EXPECT_GT(covered, 1000u) << "not a valuable test: the slivers cover little";
+        EXPECT_EQ(differingPixels(r.image, r.expected), 0u) << "pixels that differ from the reference passes";
     }
     expectNoValidationMessages({&reference, &fast, &batched});
 }

@@ -115,10 +115,11 @@ TEST(Interpolation, PlanesGiveTheEdgeScanlineValues) {
     }
     EXPECT_GT(checked, 1500);
     // A sliver (height 1 over 300), a triangle of three collinear corners,
-    // one of coincident corners, one beyond float range.
+    // one of two coincident corners, one of three, one beyond float range.
     for (auto [a, b, c] : {std::tuple{vec2(0, 0), vec2(300, 0), vec2(300, 1)},
                            std::tuple{vec2(0, 0), vec2(100, 50), vec2(200, 100)},
                            std::tuple{vec2(5, 5), vec2(5, 5), vec2(9, 1)},
+                           std::tuple{vec2(7, 3), vec2(7, 3), vec2(7, 3)},
                            std::tuple{vec2(0, 0), vec2(3e38f, 0), vec2(0, 3e38f)}}) {
         const float det = planeDeterminant(b - a, c - a);
         EXPECT_FALSE(planeWellConditioned(b - a, c - a, det)) << a.x << "," << a.y << " " << b.x << " " << c.x;
