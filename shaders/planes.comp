@@ -32,10 +32,20 @@ void main() {
     // has huge V/w and 1/w, which the gradients would have to cancel at
     // every pixel; the order of the corners changes nothing else.
     uvec3 v = tri.xyz;
-    vec4 w = vec4(vertexClipAt(v.x).w, vertexClipAt(v.y).w, vertexClipAt(v.z).w, 0.0);
-    if (w.y > w.x && w.y >= w.z) v = v.yzx;
-    else if (w.z > w.x && w.z > w.y) v = v.zxy;
     vec4 c0 = vertexClipAt(v.x), c1 = vertexClipAt(v.y), c2 = vertexClipAt(v.z);
+    if (c1.w > c0.w && c1.w >= c2.w) {
+        v = v.yzx;
+        vec4 c = c0;
+        c0 = c1;
+        c1 = c2;
+        c2 = c;
+    } else if (c2.w > c0.w && c2.w > c1.w) {
+        v = v.zxy;
+        vec4 c = c0;
+        c0 = c2;
+        c2 = c1;
+        c1 = c;
+    }
     Corner k0 = corner(c0, cornerValue(v.x, vec3(1, 0, 0), shading), perspective);
     Corner k1 = corner(c1, cornerValue(v.y, vec3(0, 1, 0), shading), perspective);
     Corner k2 = corner(c2, cornerValue(v.z, vec3(0, 0, 1), shading), perspective);
