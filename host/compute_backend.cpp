@@ -212,7 +212,7 @@ public:
                 }
                 for (std::uint32_t band = 0; band < bands; ++band)
                     record(cmd, passes, band, f.wireframe, !fastPhong, transparent,
-                           shadesPairs(frameModel(f)), rowSpans(),
+                           shadesPairs(frameModel(f), f.wireframe), rowSpans(),
                            fusesShading(frameModel(f), f.wireframe, transparent),
                            shadesBinnedTiles(frameModel(f), f.wireframe, transparent),
                            usesPlanes(frameModel(f), f.wireframe));
@@ -235,7 +235,7 @@ public:
         stats.batches = geometry_.batches.size();
         stats.setupRanges = ranges_.size();
         stats.bands = bandCount();
-        stats.shadePairs = shadesPairs(frameModel(f));
+        stats.shadePairs = shadesPairs(frameModel(f), f.wireframe);
         stats.rowSpans = rowSpans();
         stats.binning = binning();
         stats.fusedShading = fusesShading(frameModel(f), f.wireframe, transparent);
@@ -292,11 +292,16 @@ private:
     // nothing (256K triangles at 3840x2160, 32 each: 30.1 / 28.6 -> 28.6 /
     // 28.8), constant shading still does down to 16 (there 17.7 / 17.3 ->
     // 14.5 / 13.5; 16K at 512x512, 16 each: 1.15 / 1.12 -> 0.90 / 0.86).
-    // Phong stays at one pixel: 16K at 1920x1080 13.2 -> 21-23 ms in pairs.
-    bool shadesPairs(std::uint32_t model) const {
+    // Phong stays at one pixel: 16K at 1920x1080 13.2 -> 21-23 ms in pairs,
+    // and with the planes still 10.0 -> 14.6 (1K), 11.2 -> 16.3 (16K).
+    // Gouraud from its planes (usesPlanes) is a few additions a pixel, and
+    // pairs pay wherever the planes are used: 256K triangles at 3840x2160
+    // (32 pixels each), shade pass 20.4 -> 16.4 ms (four alternated rounds).
+    bool shadesPairs(std::uint32_t model, bool wireframe) const {
         if (!shadeByTiles() || model == kFrameModelAny || model == kShadingPhong || model == kShadingPhongFast)
             return false;
         const bool unlit = model == kShadingConstant || model == kShadingFlat;
+        if (!unlit && usesPlanes(model, wireframe)) return true;
         return std::uint64_t(width_) * height_ >=
                std::uint64_t(unlit ? kPairMinPixelsPerTriangleUnlit : kPairMinPixelsPerTriangle) *
                    geometry_.triangleCount;
@@ -492,7 +497,7 @@ private:
                                      shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
                                            kEveryTriangle, 0, n, t, interpolation, positional};
-        if (shadesPairs(model) && !p.shadePairs[wireframe].pipeline)
+        if (shadesPairs(model, wireframe) && !p.shadePairs[wireframe].pipeline)
             vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
         // The planes pass and the shade passes that read its planes (14: kPlanes).
@@ -502,10 +507,10 @@ private:
             std::array<std::uint32_t, 13> planesSpec;
             std::copy(std::begin(shadeSpec), std::end(shadeSpec), planesSpec.begin());
             planesSpec[12] = 1;
-            if (!shadesPairs(model) && !p.shadePlanes.pipeline)
+            if (!shadesPairs(model, wireframe) && !p.shadePlanes.pipeline)
                 vk::createComputeProgram(p.shadePlanes, ctx_, layout_, kSpv_shade_comp, kTileSize, kTileSize, planesSpec);
             std::copy(std::begin(pairsSpec), std::end(pairsSpec), planesSpec.begin());
-            if (shadesPairs(model) && !p.shadePairsPlanes.pipeline)
+            if (shadesPairs(model, wireframe) && !p.shadePairsPlanes.pipeline)
                 vk::createComputeProgram(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                          planesSpec);
         }

@@ -50,8 +50,9 @@ VKSHADE_CONST(uint, kSmallTrianglePixels, 1024u);
 VKSHADE_CONST(uint, kRowSpanMinPixelsPerTriangle, 4u);
 // The shade pass takes two pixels per invocation (kShadeCoveredPairs) in
 // frames with at least this many pixels per triangle (the compute backend's
-// shadesPairs): Gouraud shading's, and constant and flat shading's, whose
-// second trip for a pair split between two triangles reads one colour.
+// shadesPairs): Gouraud shading's (in every frame that takes it from the
+// planes, kPlaneMinPixelsPerTriangle), and constant and flat shading's,
+// whose second trip for a pair split between two triangles reads one colour.
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangle, 64u);
 VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // The shade pass evaluates Gouraud's and Phong's planes (planes.comp) in

@@ -459,7 +459,7 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
                 EXPECT_TRUE(fast.stats().planes) << "not a valuable test: no planes";
                 EXPECT_TRUE(fast.stats().fusedShading) << "not a valuable test: no fused tiles (which read the planes)";
                 EXPECT_EQ(fast.stats().binning, sphere == 48);
-                EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud && sphere == 48);
+                EXPECT_EQ(fast.stats().shadePairs, model == Shading::Gouraud); // pairs wherever Gouraud has planes
                 EXPECT_FALSE(reference.stats().planes);
                 const LevelDifference d = levelDifference(image, expected);
                 EXPECT_LE(d.most, 1) << "a channel more than one level from the edge-scanline form";
@@ -650,7 +650,9 @@ TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
             auto [expected, image] = renderBoth(reference, fast, s, g);
             EXPECT_TRUE(fast.stats().binning) << "not a valuable test: the frame does not bin";
             EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
-            if (model != Shading::Triangles) EXPECT_TRUE(fast.stats().fusedBinnedTiles);
+            if (model != Shading::Triangles) {
+                EXPECT_TRUE(fast.stats().fusedBinnedTiles);
+            }
             items[spheres] = fast.stats().workItems;
             if (!spheres) continue;
             split.upload(g);
