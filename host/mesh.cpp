@@ -1,6 +1,8 @@
 #include "mesh.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <unordered_map>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -564,6 +567,49 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
     if (off) checkOff(whole(), name);
 }
 
+// assimp's OBJ importer gives every face corner a vertex of its own (it
+// keeps no `v` index), so a closed OBJ mesh of N triangles arrives with 3N
+// vertices, about six times as many as the file has. The referenced
+// vertices that are equal bit for bit in position and normal become one
+// again, in the order the faces first use them: the passes that work per
+// vertex (the compute vertex pass's projection and Gouraud lighting, the
+// raster backend's vertex shader) do that much less, and every triangle's
+// corners keep their exact values, so no pixel changes. (assimp's
+// aiProcess_JoinIdenticalVertices would merge vertices within an epsilon.)
+void weldIdenticalVertices(MeshPart& part) {
+    using Key = std::array<std::uint32_t, 6>;
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+            std::uint64_t h = 0xcbf29ce484222325ull;
+            for (std::uint32_t w : k) h = (h ^ w) * 0x100000001b3ull;
+            return std::size_t(h ^ (h >> 29));
+        }
+    };
+    const bool normals = !part.normals.empty();
+    std::unordered_map<Key, std::uint32_t, KeyHash> index;
+    index.reserve(part.triangles.size() * 3 / 4);
+    std::vector<std::uint32_t> remap(part.positions.size(), UINT32_MAX);
+    MeshPart welded;
+    auto vertex = [&](std::uint32_t v) {
+        if (remap[v] != UINT32_MAX) return remap[v];
+        const glm::vec3 p = part.positions[v], n = normals ? part.normals[v] : glm::vec3(0.0f);
+        const Key key = {std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y),
+                         std::bit_cast<std::uint32_t>(p.z), std::bit_cast<std::uint32_t>(n.x),
+                         std::bit_cast<std::uint32_t>(n.y), std::bit_cast<std::uint32_t>(n.z)};
+        auto [it, fresh] = index.try_emplace(key, std::uint32_t(welded.positions.size()));
+        if (fresh) {
+            welded.positions.push_back(p);
+            if (normals) welded.normals.push_back(n);
+        }
+        return remap[v] = it->second;
+    };
+    welded.triangles.reserve(part.triangles.size());
+    for (const glm::uvec3& t : part.triangles) welded.triangles.emplace_back(vertex(t.x), vertex(t.y), vertex(t.z));
+    part.positions = std::move(welded.positions);
+    part.normals = std::move(welded.normals);
+    part.triangles = std::move(welded.triangles);
+}
+
 } // namespace
 
 Mesh loadMesh(const std::filesystem::path& file) {
@@ -640,6 +686,7 @@ Mesh loadMesh(const std::filesystem::path& file) {
             part.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         }
         if (part.triangles.empty()) continue;
+        weldIdenticalVertices(part);
         part.material = meshMaterial(*scene, am.mMaterialIndex);
         triangleCount += part.triangles.size();
         out.parts.push_back(std::move(part));

@@ -474,6 +474,30 @@ TEST(LoadMesh, Errors) {
         EXPECT_EQ(inputErrorOf(data(f)).find('\n'), std::string::npos);
 }
 
+// assimp's OBJ importer makes a vertex of every face corner; loadMesh makes
+// the corners equal bit for bit in position and normal one vertex again, as
+// the file has them: the cube's six quads use its eight corners. A corner
+// whose normal differs stays apart: the STL tetrahedron's facets each have
+// their own normal, so its 12 corners stay 12.
+TEST(LoadMesh, VerticesAreSharedAsTheFileWritesThem) {
+    Mesh cube = loadMesh(data("cube.obj"));
+    ASSERT_EQ(cube.parts.size(), 1u);
+    const MeshPart& p = cube.parts[0];
+    ASSERT_EQ(p.triangles.size(), 12u);
+    ASSERT_EQ(p.positions.size(), 8u);
+    for (std::size_t i = 0; i < p.positions.size(); ++i) {
+        EXPECT_EQ(glm::abs(p.positions[i]), glm::vec3(0.5f)) << i;
+        for (std::size_t j = 0; j < i; ++j) EXPECT_NE(p.positions[i], p.positions[j]) << i << " " << j;
+    }
+    for (const glm::uvec3& t : p.triangles) // each facet still faces outwards
+        EXPECT_GT(glm::dot(facetNormal(p.positions[t.x], p.positions[t.y], p.positions[t.z]),
+                           p.positions[t.x] + p.positions[t.y] + p.positions[t.z]),
+                  0.0f);
+    EXPECT_EQ(loadMesh(data("sphere.obj")).parts[0].positions.size(), 482u); // its 482 `v` lines
+    const MeshPart stl = loadMesh(data("tetra.stl")).parts[0];
+    EXPECT_EQ(stl.positions.size(), 12u);
+}
+
 TEST(LoadMesh, SphereAndTriangle) {
     Mesh sphere = loadMesh(data("sphere.obj"));
     ASSERT_EQ(sphere.parts.size(), 1u);

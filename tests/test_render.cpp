@@ -113,6 +113,35 @@ TEST(Properties, FlatGivesOneColourPerFacet) {
     EXPECT_GT(colours.size(), 50u);
 }
 
+// loadMesh shares the corners that are equal bit for bit (mesh.cpp): the
+// same mesh with a vertex of its own at every corner, as assimp's OBJ
+// importer gives it, renders the same bits in both backends and all four
+// models (the averaged normals group corners by position, not by index).
+TEST(Properties, SharedVerticesChangeNoPixel) {
+    const Mesh shared = loadMesh(sourceDir() / "tests/data/sphere.obj");
+    MeshPart corners;
+    for (const glm::uvec3& t : shared.parts[0].triangles) {
+        const auto v = std::uint32_t(corners.positions.size());
+        for (std::uint32_t k : {t.x, t.y, t.z}) corners.positions.push_back(shared.parts[0].positions[k]);
+        corners.triangles.push_back({v, v + 1, v + 2});
+    }
+    ASSERT_EQ(corners.positions.size(), 3 * shared.parts[0].triangles.size());
+    ASSERT_LT(shared.parts[0].positions.size(), corners.positions.size() / 5) << "not a valuable test";
+    for (Backend backend : {Backend::Compute, Backend::Raster})
+        for (Shading model : kModels) {
+            SCOPED_TRACE(std::string(toString(model)) + (backend == Backend::Compute ? " compute" : " raster"));
+            Scene scene = basicScene(160, 120, {1.2f, 1.6f, 3.2f});
+            addObject(scene, model);
+            const Image a = renderGpu(scene, buildGeometry(scene, std::vector<Mesh>{shared}), backend);
+            const Image b = renderGpu(scene, buildGeometry(scene, std::vector<Mesh>{meshOf(corners)}), backend);
+            ASSERT_GT(countNonBackground(a, scene.background), 2000u) << "not a valuable test";
+            ASSERT_EQ(a.pixels.size(), b.pixels.size());
+            std::size_t differing = 0;
+            for (std::size_t i = 0; i < a.pixels.size(); ++i) differing += a.pixels[i] != b.pixels[i];
+            EXPECT_EQ(differing, 0u) << "pixels that differ";
+        }
+}
+
 TEST(Properties, GouraudIsLinearAlongAScanline) {
     Scene scene = triangleScene(Shading::Gouraud);
     Geometry g = buildGeometry(scene, std::vector<Mesh>{bigTriangle()});
