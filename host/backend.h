@@ -173,6 +173,7 @@ struct SplitOptions {
     bool binning = true;          // RendererOptions::binning
     bool fusedShading = true;     // RendererOptions::fusedShading
     bool planes = true;           // RendererOptions::planes
+    bool facetsPerPixel = true;   // RendererOptions::facetsPerPixel
     std::uint64_t maxBandRows = 0;  // RendererOptions::maxBandRows
 };
 

@@ -242,6 +242,7 @@ public:
         stats.fusedBinnedTiles = shadesBinnedTiles(frameModel(f), f.wireframe, transparent);
         stats.texelLoads = texelLoads();
         stats.planes = usesPlanes(frameModel(f), f.wireframe);
+        stats.facetsPerPixel = facetsPerPixel(frameModel(f));
         stats.geometryBytes = geometry_.bytes;
         stats.intermediateBytes = geometry_.intermediateBytes + visibility_.size + work_.size + color_.size +
                                   counters_.size + rangeCounts_.size + frame_.size + lights_.size + clipList_.size +
@@ -318,6 +319,17 @@ private:
         return shadeByTiles() && split_.planes && !wireframe && (model == kShadingGouraud || model == kShadingPhong) &&
                std::uint64_t(width_) * height_ >= std::uint64_t(kPlaneMinPixelsPerTriangle) * geometry_.triangleCount &&
                planesBytes() <= maxStorageBufferBytes(ctx_);
+    }
+
+    // Whether flat shading's facet colours are evaluated in the shade pass
+    // where a pixel shows the facet (bindings.h's kFacetsPerPixel) instead of
+    // for every triangle in the setup pass: in the fast path's frames of flat
+    // shading with fewer than kFacetsPerPixelMaxPixelsPerTriangle pixels a
+    // triangle (config.h), where most triangles cover no pixel.
+    bool facetsPerPixel(std::uint32_t model) const {
+        return shadeByTiles() && split_.facetsPerPixel && model == kShadingFlat &&
+               std::uint64_t(width_) * height_ <
+                   std::uint64_t(kFacetsPerPixelMaxPixelsPerTriangle) * geometry_.triangleCount;
     }
 
     // Whether the setup pass cuts each row of a triangle's bounds to the span
@@ -453,7 +465,16 @@ private:
                                  bool transparency, std::uint32_t interpolation, std::uint32_t positional) {
         const bool fused = fusesShading(model, wireframe, transparency);
         const std::uint32_t t = texelLoads() ? 1u : 0u;
-        ModelPasses& p = passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation, positional}];
+        const std::uint32_t facets = facetsPerPixel(model) ? 1u : 0u;
+        ModelPasses& p =
+            passes_[{transparency ? 1u : 0u, model, lighting, lightCount, t, interpolation, positional, facets}];
+        // Every pass of these carries constant 18 (bindings.h's kFacetsPerPixel), used or not.
+        const std::pair<std::uint32_t, std::uint32_t> facetsById[] = {{18, facets}};
+        auto create = [&](vk::Program& program, const vk::Context& ctx, const vk::PipelineLayout& layout,
+                          std::span<const std::uint32_t> spirv, std::uint32_t x, std::uint32_t y,
+                          std::span<const std::uint32_t> spec) {
+            vk::createComputeProgram(program, ctx, layout, spirv, x, y, spec, facetsById);
+        };
         const std::uint32_t which = transparency ? kOpaqueTriangles : kEveryTriangle;
         const std::uint32_t storage = lightCount == 0 ? 1 : 0, n = lightCount;
         // Constants 2-11 of bindings.h, lights.h and texels.h (6 and 7 are
@@ -467,9 +488,9 @@ private:
         const std::uint32_t peelSpec[] = {model, 1, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         const std::uint32_t peelNoClipping[] = {model, 0, storage, lighting, 0, 0, kPeelTriangles, 0, n, t};
         if (transparency && !p.peelSetup.pipeline)
-            vk::createComputeProgram(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
+            create(p.peelSetup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelNoClipping);
         if (transparency && !p.peelClip.pipeline)
-            vk::createComputeProgram(p.peelClip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelSpec);
+            create(p.peelClip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, peelSpec);
         // Constant 6 of shade.comp: the covered tiles only (the background is
         // copied in before), or every pixel for the reference passes.
         const std::uint32_t shadeSpec[] = {model,
@@ -484,34 +505,34 @@ private:
                                            t,
                                            interpolation,
                                            positional};
-        if (!p.vertex.pipeline) vk::createComputeProgram(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
+        if (!p.vertex.pipeline) create(p.vertex, ctx_, layout_, kSpv_vertex_comp, kGroupSize1D, 1, spec);
         if (!p.setup.pipeline)
-            vk::createComputeProgram(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
-        if (!p.clip.pipeline) vk::createComputeProgram(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
+            create(p.setup, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, noClipping);
+        if (!p.clip.pipeline) create(p.clip, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spec);
         if (rowSpans() && !p.setupSpans.pipeline)
-            vk::createComputeProgram(p.setupSpans, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spans);
+            create(p.setupSpans, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, spans);
         if (binning() && !p.setupBinning.pipeline)
-            vk::createComputeProgram(p.setupBinning, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, binningSetup);
+            create(p.setupBinning, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, binningSetup);
         if (!p.shade[wireframe].pipeline)
-            vk::createComputeProgram(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
+            create(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
                                            kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadesPairs(model, wireframe) && !p.shadePairs[wireframe].pipeline)
-            vk::createComputeProgram(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
+            create(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                      pairsSpec);
         // The planes pass and the shade passes that read its planes (14: kPlanes).
         if (usesPlanes(model, wireframe)) {
             if (!p.planes.pipeline)
-                vk::createComputeProgram(p.planes, ctx_, layout_, kSpv_planes_comp, kGroupSize1D, 1, shadeSpec);
+                create(p.planes, ctx_, layout_, kSpv_planes_comp, kGroupSize1D, 1, shadeSpec);
             std::array<std::uint32_t, 13> planesSpec;
             std::copy(std::begin(shadeSpec), std::end(shadeSpec), planesSpec.begin());
             planesSpec[12] = 1;
             if (!shadesPairs(model, wireframe) && !p.shadePlanes.pipeline)
-                vk::createComputeProgram(p.shadePlanes, ctx_, layout_, kSpv_shade_comp, kTileSize, kTileSize, planesSpec);
+                create(p.shadePlanes, ctx_, layout_, kSpv_shade_comp, kTileSize, kTileSize, planesSpec);
             std::copy(std::begin(pairsSpec), std::end(pairsSpec), planesSpec.begin());
             if (shadesPairs(model, wireframe) && !p.shadePairsPlanes.pipeline)
-                vk::createComputeProgram(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
+                create(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
                                          planesSpec);
         }
         // Only models that interpolate can leave pixels to the homogeneous pass.
@@ -520,12 +541,12 @@ private:
         const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
                                                  kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
-            vk::createComputeProgram(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
+            create(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
                                      homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u, kEveryTriangle, 0, n, t, interpolation, positional};
         if (transparency && !p.layer[wireframe].pipeline)
-            vk::createComputeProgram(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
+            create(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
                                      shadeGroupSize(), layerSpec);
         // The raster pass that shades lone tiles: rasterExclusive_'s
         // constants (or rasterBinned_'s) with the model's, the lights', the
@@ -536,14 +557,14 @@ private:
         const std::uint32_t fusedSpec[] = {model, 0, storage, lighting, 0, 0, kEveryTriangle, 0, n, t, 1,
                                            positional, binned, 1, interpolation, planes};
         if (fused && !p.rasterFused[binned][planes].pipeline)
-            vk::createComputeProgram(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
+            create(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
                                      fusedSpec);
         // The binned raster pass that shades fresh tiles: binTiles_'s
         // constants with the same (12 is bins.comp's pass).
         const std::uint32_t binsFusedSpec[] = {model, 0, storage, lighting,   0, 0, kEveryTriangle, 0,
                                                n,     t, 2,       positional, 0, 1, interpolation};
         if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
-            vk::createComputeProgram(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1,
+            create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1,
                                      binsFusedSpec);
         return p;
     }
@@ -1266,7 +1287,7 @@ private:
     FastPhongPass fastPhong_;
     // By transparency, frame model, lighting features, light count, texel loads, interpolation mode and
     // positional lights (passesFor).
-    std::map<std::array<std::uint32_t, 7>, ModelPasses> passes_;
+    std::map<std::array<std::uint32_t, 8>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;
     std::vector<SetupRange> ranges_; // in batch order

@@ -146,6 +146,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
             split.binning = options.binning;
             split.fusedShading = options.fusedShading;
             split.planes = options.planes;
+            split.facetsPerPixel = options.facetsPerPixel;
             split.maxBandRows = options.maxBandRows;
             impl_->backend = options.backend == Backend::Compute ? createComputeBackend(impl_->ctx, split)
                                                                  : createRasterBackend(impl_->ctx, split);

@@ -112,6 +112,13 @@ struct RendererOptions {
     // images agree to within a level of 8-bit sRGB at a small fraction of
     // pixels, not bit for bit (README, "How a frame is made").
     bool planes = true;
+    // Compute backend, with specializeModels: in frames of flat shading
+    // alone with fewer than 4 pixels a triangle, the facet colours (the
+    // lighting model at each facet's centroid) are evaluated where a pixel
+    // shows the facet, in the shade pass, instead of for every triangle in
+    // the setup pass: the same expression, the same bits; false keeps them
+    // in the setup pass.
+    bool facetsPerPixel = true;
     // Compute backend: an image whose colour exceeds one storage buffer is
     // rendered in bands of rows that each fit; > 0 caps a band's rows (tests).
     std::size_t maxBandRows = 0;
@@ -159,6 +166,7 @@ struct FrameStats {
     bool fusedBinnedTiles = false;     // compute: fresh binned tiles could be shaded by the binned raster pass, too
     bool texelLoads = false;           // compute: the passes read through texel views (RendererOptions::texelLoads)
     bool planes = false;               // compute: the shade pass evaluated triangles' planes (RendererOptions::planes)
+    bool facetsPerPixel = false;       // compute: flat colours evaluated in the shade pass (RendererOptions::facetsPerPixel)
     std::size_t uploadedBytes = 0;     // bytes sent host -> device for this frame (uniforms, items, lights)
     // Fast Phong: the frame's phong-fast triangles (all of them, drawn or not)
     // and how many of those fell back to exact Phong (docs/scene-format.md).

@@ -95,6 +95,14 @@ layout(constant_id = 8) const uint kTriangles = kEveryTriangle;
 // its edges allow before the walk (raster.h's rasterizeRect).
 layout(constant_id = 9) const bool kRowSpans = false;
 
+// Specialization constant 18, in every pass of the fast path's frames of flat
+// shading with fewer than kFacetsPerPixelMaxPixelsPerTriangle pixels a
+// triangle (the compute backend's facetsPerPixel): flat shading's facet
+// colour is evaluated where a pixel shows the facet (shading.h), not for
+// every triangle in the setup pass: the same expression (lighting.h's
+// facetColor), so the same bits, and in such frames far fewer evaluations.
+layout(constant_id = 18) const bool kFacetsPerPixel = false;
+
 // The shading model of a draw item as this pipeline sees it.
 uint itemModel(ItemGpu m) {
     return kFrameModel == kFrameModelAny ? m.info.x : kFrameModel;

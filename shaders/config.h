@@ -65,6 +65,14 @@ VKSHADE_CONST(uint, kPairMinPixelsPerTriangleUnlit, 16u);
 // 32 (256K triangles at 3840x2160) the frame gained (Gouraud's shade pass
 // 45 -> 38 ms for the planes' 3.9).
 VKSHADE_CONST(uint, kPlaneMinPixelsPerTriangle, 24u);
+// Flat shading's facet colours are evaluated in the shade pass, where a
+// pixel shows the facet, in frames with fewer than this many pixels per
+// triangle (the compute backend's facetsPerPixel, bindings.h's
+// kFacetsPerPixel), and in the setup pass for every triangle otherwise: the
+// lighting model costs the setup pass about 12 ns a triangle at 4M
+// triangles, the shade pass 3-6 ns a covered pixel. Measured on lavapipe
+// (three alternated rounds, frame medians), see the README.
+VKSHADE_CONST(uint, kFacetsPerPixelMaxPixelsPerTriangle, 4u);
 // Binning (bins.comp) in frames with at least this many pixels per triangle
 // (the compute backend's binning()): every triangle but the tiniest
 // (kBinningInPlacePixels) is cut into work items (setup.comp's kBinning),

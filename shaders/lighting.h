@@ -90,4 +90,11 @@ vec3 lightingModel(vec3 P, vec3 N, ItemGpu m) {
     return I;
 }
 
+// Flat shading's colour of the facet p0 p1 p2: the lighting model at its
+// centroid with its facet normal (the setup pass's, the raster backend's
+// facet pass's, and with kFacetsPerPixel the shade pass's).
+vec3 facetColor(vec3 p0, vec3 p1, vec3 p2, ItemGpu m) {
+    return lightingModel((p0 + p1 + p2) / 3.0, facetNormal(p0, p1, p2), m);
+}
+
 #endif

@@ -3,7 +3,7 @@
 // Setup pass, push.batch triangles per invocation: cull, snap and bound it
 // (a triangle that needs clipping goes to the clip list, and the same code
 // with clipping runs over that list as the clip pass);
-// evaluate flat shading once at the facet's centroid; rasterize a small
+// evaluate flat shading once at the facet's centroid (unless kFacetsPerPixel); rasterize a small
 // triangle right here, or cut a large one's bounds into 16x16 tiles and append
 // one work item per tile for the raster pass.
 #include "texels.h"
@@ -33,13 +33,10 @@ void setupOne(uint t) {
         return;
     }
 
-    if (kFrameModel == kFrameModelAny || kFrameModel == kShadingFlat) {
+    if ((kFrameModel == kFrameModelAny || kFrameModel == kShadingFlat) && !kFacetsPerPixel) {
         ItemGpu m = itemAt(tri.w);
-        if (itemModel(m) == kShadingFlat) {
-            vec3 p0 = positionAt(tri.x).xyz, p1 = positionAt(tri.y).xyz, p2 = positionAt(tri.z).xyz;
-            vec3 N = facetNormal(p0, p1, p2);
-            faceColor[t] = vec4(lightingModel((p0 + p1 + p2) / 3.0, N, m), 1.0);
-        }
+        if (itemModel(m) == kShadingFlat)
+            faceColor[t] = vec4(facetColor(positionAt(tri.x).xyz, positionAt(tri.y).xyz, positionAt(tri.z).xyz, m), 1.0);
     }
 
     uvec2 extent = uvec2(s.bounds.zw - s.bounds.xy) + 1u;

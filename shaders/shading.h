@@ -141,7 +141,7 @@ TriangleData loadTriangle(uint t) {
     const bool mayInterpolate = frameMayInterpolate();
     // Without corners only the draw item is read (from the storage buffer,
     // one component, not four; a texel fetch reads the whole texel at once).
-    if (mayInterpolate || kWireframe)
+    if (mayInterpolate || kWireframe || (kFacetsPerPixel && frameMayUse(kShadingFlat)))
         d.tri = triangleAt(t);
     else
         d.tri = uvec4(0u, 0u, 0u, kTexelLoads ? triangleAt(t).w : triangles[t].w);
@@ -256,7 +256,11 @@ void shadeTriangleRow(TriangleData d, RowCrossings given, bool rowGiven, uint64_
     }
     if (frameMayUse(kShadingFlat))
         for (uint once = shading == kShadingFlat ? 1u : 0u; once > 0u; --once) {
-            color0 = faceColorAt(uint(key0 & 0xffffffffUL) - push.base).xyz;
+            // The facet's colour from the setup pass, or (kFacetsPerPixel) evaluated here.
+            if (kFacetsPerPixel)
+                color0 = facetColor(positionAt(d.tri.x).xyz, positionAt(d.tri.y).xyz, positionAt(d.tri.z).xyz, d.m);
+            else
+                color0 = faceColorAt(uint(key0 & 0xffffffffUL) - push.base).xyz;
             color1 = color0;
         }
     if (frameMayUse(kShadingDepth))

@@ -190,6 +190,49 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
     expectNoValidationMessages({&reference, &fast});
 }
 
+// In frames of flat shading with fewer than 4 pixels a triangle the facet
+// colours are evaluated where a pixel shows the facet (the shade pass, the
+// raster pass's fused tiles, the transparent layers' passes) instead of for
+// every triangle in the setup pass: the same expression, so the reference
+// passes' bits, with the wireframe, with a near cut (the clip pass's
+// triangles), with a transparent object, and in batches and bands, whose
+// passes read other batches' positions. With 4 pixels a triangle or more
+// the setup pass keeps them.
+TEST(FastPaths, FacetColoursPerPixelGiveTheSetupPassBits) {
+    std::unique_ptr<Renderer> owner = referenceRenderer();
+    Renderer& reference = *owner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    std::unique_ptr<Renderer> splitOwner = splitRenderer(700, 40);
+    Renderer& split = *splitOwner;
+    for (bool nearCut : {false, true})
+        for (bool wireframe : {false, true})
+            for (bool transparent : {false, true}) {
+                SCOPED_TRACE(std::string(nearCut ? "near cut" : "outside") + (wireframe ? ", wireframe" : "") +
+                             (transparent ? ", transparent" : ""));
+                World w = threeObjects(Shading::Flat, nearCut, 3000, 2000);
+                w.scene.wireframe = wireframe;
+                if (transparent) w.scene.objects[0].material.transparency = 0.5f;
+                auto [expected, image] = renderBoth(reference, fast, w.scene, w.geometry);
+                EXPECT_TRUE(fast.stats().facetsPerPixel) << "not a valuable test: the setup pass lit the facets";
+                EXPECT_FALSE(reference.stats().facetsPerPixel);
+                EXPECT_EQ(differingPixels(image, expected), 0u) << "pixels that differ from the reference passes";
+                EXPECT_GT(countNonBackground(image, w.scene.background), image.pixels.size() / 4)
+                    << "not a valuable test: the image is mostly background";
+                split.upload(w.geometry);
+                const Image parts = split.render(frameFromScene(w.scene, w.geometry));
+                EXPECT_GT(split.stats().batches, 1u);
+                EXPECT_GT(split.stats().bands, 1u);
+                EXPECT_TRUE(split.stats().facetsPerPixel);
+                EXPECT_EQ(differingPixels(parts, expected), 0u) << "pixels that differ in batches and bands";
+            }
+    const Scene s = sphereScene(161, 121, Shading::Flat, Interpolation::Screen); // about 21 pixels a triangle
+    const Geometry g = buildGeometry(s, std::vector<Mesh>{meshOf(makeSphereWithTriangles(900))});
+    auto [expected, image] = renderBoth(reference, fast, s, g);
+    EXPECT_FALSE(fast.stats().facetsPerPixel);
+    EXPECT_EQ(differingPixels(image, expected), 0u);
+    expectNoValidationMessages({&reference, &fast, &split});
+}
+
 // In frames of triangles of tens to hundreds of pixels the setup pass cuts
 // each row of a triangle's bounds to the span its edges allow (found in
 // float, widened): the reference passes' bits, which walk the whole bounds.

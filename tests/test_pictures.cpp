@@ -176,8 +176,12 @@ fs::path tempDir() { return scratchDir("pictures"); }
 // Runs the CLI with arguments (shell-quoted by the caller).
 CliRun vkshade(const std::string& args) { return runCli(tempDir(), args); }
 
+// (Appended rather than "'" + s, which GCC 12's -Wrestrict misreads.)
 std::string quoted(const fs::path& p) {
-    return "'" + p.string() + "'";
+    std::string q = "'";
+    q += p.string();
+    q += '\'';
+    return q;
 }
 
 // Also with the debug views and the wireframe overlay: each panel is what

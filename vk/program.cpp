@@ -142,7 +142,8 @@ VkShaderModule createShaderModule(const Context& ctx, std::span<const std::uint3
 
 void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& layout,
                           std::span<const std::uint32_t> spirv, std::uint32_t localSizeX, std::uint32_t localSizeY,
-                          std::span<const std::uint32_t> specConstants) {
+                          std::span<const std::uint32_t> specConstants,
+                          std::span<const std::pair<std::uint32_t, std::uint32_t>> byId) {
     p.module = createShaderModule(ctx, spirv);
     p.localSizeX = localSizeX;
     p.localSizeY = localSizeY;
@@ -151,6 +152,11 @@ void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& 
     values.insert(values.end(), specConstants.begin(), specConstants.end());
     std::vector<VkSpecializationMapEntry> entries(values.size());
     for (std::uint32_t i = 0; i < values.size(); ++i) entries[i] = {i, i * 4, 4};
+    for (auto [id, value] : byId) {
+        if (id < 2 + specConstants.size()) throw std::logic_error("createComputeProgram: constant set twice");
+        entries.push_back({id, std::uint32_t(values.size() * 4), 4});
+        values.push_back(value);
+    }
     VkSpecializationInfo spec = {std::uint32_t(entries.size()), entries.data(), values.size() * 4, values.data()};
 
     VkComputePipelineCreateInfo info = {VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 #include <vulkan/vulkan.h>
 
@@ -59,10 +60,12 @@ struct Program {
 VkShaderModule createShaderModule(const Context& ctx, std::span<const std::uint32_t> spirv);
 
 // A compute pipeline whose workgroup size comes from specialization constants
-// 0 and 1 (local_size_x_id = 0, local_size_y_id = 1); specConstants[k] sets id 2 + k.
+// 0 and 1 (local_size_x_id = 0, local_size_y_id = 1); specConstants[k] sets id 2 + k,
+// and each (id, value) of `byId` the constant of that id (one the shader may not have).
 void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& layout,
                           std::span<const std::uint32_t> spirv, std::uint32_t localSizeX, std::uint32_t localSizeY,
-                          std::span<const std::uint32_t> specConstants = {});
+                          std::span<const std::uint32_t> specConstants = {},
+                          std::span<const std::pair<std::uint32_t, std::uint32_t>> byId = {});
 void destroyProgram(Program& p, const Context& ctx);
 
 // Enough workgroups to cover count invocations along x, folded into y when
