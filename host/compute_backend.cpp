@@ -514,13 +514,11 @@ private:
         if (binning() && !p.setupBinning.pipeline)
             create(p.setupBinning, ctx_, layout_, kSpv_setup_comp, kGroupSize1D, 1, binningSetup);
         if (!p.shade[wireframe].pipeline)
-            create(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
-                                     shadeGroupSize(), shadeSpec);
+            create(p.shade[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(), shadeSpec);
         const std::uint32_t pairsSpec[] = {model, 1, storage, lighting, kShadeCoveredPairs, wireframe ? 1u : 0u,
                                            kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadesPairs(model, wireframe) && !p.shadePairs[wireframe].pipeline)
-            create(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
-                                     pairsSpec);
+            create(p.shadePairs[wireframe], ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize, pairsSpec);
         // The planes pass and the shade passes that read its planes (14: kPlanes).
         if (usesPlanes(model, wireframe)) {
             if (!p.planes.pipeline)
@@ -532,8 +530,7 @@ private:
                 create(p.shadePlanes, ctx_, layout_, kSpv_shade_comp, kTileSize, kTileSize, planesSpec);
             std::copy(std::begin(pairsSpec), std::end(pairsSpec), planesSpec.begin());
             if (shadesPairs(model, wireframe) && !p.shadePairsPlanes.pipeline)
-                create(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize,
-                                         planesSpec);
+                create(p.shadePairsPlanes, ctx_, layout_, kSpv_shade_comp, kTileSize / 2, kTileSize, planesSpec);
         }
         // Only models that interpolate can leave pixels to the homogeneous pass.
         const bool interpolates = model == kFrameModelAny || model == kShadingGouraud || model == kShadingPhong ||
@@ -541,13 +538,11 @@ private:
         const std::uint32_t homogeneousSpec[] = {model, 1, storage, lighting, kShadeHomogeneous, wireframe ? 1u : 0u,
                                                  kEveryTriangle, 0, n, t, interpolation, positional};
         if (shadeByTiles() && interpolates && !p.homogeneous[wireframe].pipeline)
-            create(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1,
-                                     homogeneousSpec);
+            create(p.homogeneous[wireframe], ctx_, layout_, kSpv_shade_comp, kGroupSize1D, 1, homogeneousSpec);
         const std::uint32_t layerSpec[] = {model, 1, storage, lighting, shadeByTiles() ? kShadeLayerTiles : kShadeLayer,
                                            wireframe ? 1u : 0u, kEveryTriangle, 0, n, t, interpolation, positional};
         if (transparency && !p.layer[wireframe].pipeline)
-            create(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(),
-                                     shadeGroupSize(), layerSpec);
+            create(p.layer[wireframe], ctx_, layout_, kSpv_shade_comp, shadeGroupSize(), shadeGroupSize(), layerSpec);
         // The raster pass that shades lone tiles: rasterExclusive_'s
         // constants (or rasterBinned_'s) with the model's, the lights', the
         // texel loads (its colour reads are per pixel), the interpolation
@@ -557,15 +552,13 @@ private:
         const std::uint32_t fusedSpec[] = {model, 0, storage, lighting, 0, 0, kEveryTriangle, 0, n, t, 1,
                                            positional, binned, 1, interpolation, planes};
         if (fused && !p.rasterFused[binned][planes].pipeline)
-            create(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1,
-                                     fusedSpec);
+            create(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1, fusedSpec);
         // The binned raster pass that shades fresh tiles: binTiles_'s
         // constants with the same (12 is bins.comp's pass).
         const std::uint32_t binsFusedSpec[] = {model, 0, storage, lighting,   0, 0, kEveryTriangle, 0,
                                                n,     t, 2,       positional, 0, 1, interpolation};
         if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
-            create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1,
-                                     binsFusedSpec);
+            create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1, binsFusedSpec);
         return p;
     }
 
@@ -1285,8 +1278,8 @@ private:
     vk::Program rasterBinned_; // rasterExclusive_ over the items binning left (bins.comp's list)
     vk::Program binScan_, binScatter_, binTiles_[2]; // bins.comp; binTiles_[1] reads through texel views
     FastPhongPass fastPhong_;
-    // By transparency, frame model, lighting features, light count, texel loads, interpolation mode and
-    // positional lights (passesFor).
+    // By transparency, frame model, lighting features, light count, texel loads, interpolation mode,
+    // positional lights and flat's facets per pixel (passesFor).
     std::map<std::array<std::uint32_t, 8>, ModelPasses> passes_;
     vk::Timer timer_;
     GpuGeometry geometry_;

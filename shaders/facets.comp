@@ -4,10 +4,11 @@
 // draw item's range: flat shading's one colour per facet, the lighting model
 // at the facet's world centroid with its normal normalise(cross(p1 - p0,
 // p2 - p0)) -- lighting.h's facetColor, as in the compute path's setup (or
-// shade) pass, so both get the same colour. It writes the flat draw's vertex stream: corner k of
-// local triangle t is vertex 3t + k, two vec4 (position, colour) at
-// faceColor[6t + 2k] and [6t + 2k + 1], so a non-indexed draw carries the
-// colour as a vertex attribute and the fragment shader reads no buffer.
+// shade) pass, so both get the same colour. It writes the flat draw's
+// vertex stream: corner k of local triangle t is vertex 3t + k, two vec4
+// (position, colour) at faceColor[6t + 2k] and [6t + 2k + 1], so a
+// non-indexed draw carries the colour as a vertex attribute and the
+// fragment shader reads no buffer.
 #include "bindings.h"
 #include "lighting.h"
 

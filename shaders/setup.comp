@@ -3,9 +3,10 @@
 // Setup pass, push.batch triangles per invocation: cull, snap and bound it
 // (a triangle that needs clipping goes to the clip list, and the same code
 // with clipping runs over that list as the clip pass);
-// evaluate flat shading once at the facet's centroid (unless kFacetsPerPixel); rasterize a small
-// triangle right here, or cut a large one's bounds into 16x16 tiles and append
-// one work item per tile for the raster pass.
+// evaluate flat shading once at the facet's centroid (unless
+// kFacetsPerPixel: the shade pass does); rasterize a small triangle right
+// here, or cut a large one's bounds into 16x16 tiles and append one work
+// item per tile for the raster pass.
 #include "texels.h"
 #include "lighting.h"
 #include "raster.h"

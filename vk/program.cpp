@@ -144,6 +144,8 @@ void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& 
                           std::span<const std::uint32_t> spirv, std::uint32_t localSizeX, std::uint32_t localSizeY,
                           std::span<const std::uint32_t> specConstants,
                           std::span<const std::pair<std::uint32_t, std::uint32_t>> byId) {
+    for (auto [id, value] : byId)
+        if (id < 2 + specConstants.size()) throw std::logic_error("createComputeProgram: constant set twice");
     p.module = createShaderModule(ctx, spirv);
     p.localSizeX = localSizeX;
     p.localSizeY = localSizeY;
@@ -153,7 +155,6 @@ void createComputeProgram(Program& p, const Context& ctx, const PipelineLayout& 
     std::vector<VkSpecializationMapEntry> entries(values.size());
     for (std::uint32_t i = 0; i < values.size(); ++i) entries[i] = {i, i * 4, 4};
     for (auto [id, value] : byId) {
-        if (id < 2 + specConstants.size()) throw std::logic_error("createComputeProgram: constant set twice");
         entries.push_back({id, std::uint32_t(values.size() * 4), 4});
         values.push_back(value);
     }
