@@ -61,6 +61,17 @@ std::unique_ptr<Renderer> splitRenderer(std::size_t batchTriangles, std::size_t 
     return std::make_unique<Renderer>(o);
 }
 
+// The renderers a fast-path test compares: the reference passes, the shared
+// fast path, and the fast path in batches and bands (splitRenderer).
+struct ThreeRenderers {
+    ThreeRenderers(std::size_t batchTriangles, std::size_t bandRows)
+        : referenceOwner(referenceRenderer()), splitOwner(splitRenderer(batchTriangles, bandRows)) {}
+    std::unique_ptr<Renderer> referenceOwner, splitOwner;
+    Renderer& reference = *referenceOwner;
+    Renderer& fast = rendererFor(Backend::Compute);
+    Renderer& split = *splitOwner;
+};
+
 // The fast path with Gouraud's and Phong's values from the edge crossings at
 // every pixel (RendererOptions::planes off), as the reference passes take
 // them: what the tests of the other fast paths compare bit for bit with the
@@ -199,11 +210,8 @@ TEST(FastPaths, PixelPairsGiveTheReferenceBits) {
 // passes read other batches' positions. With 4 pixels a triangle or more
 // the setup pass keeps them.
 TEST(FastPaths, FacetColoursPerPixelGiveTheSetupPassBits) {
-    std::unique_ptr<Renderer> owner = referenceRenderer();
-    Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
-    std::unique_ptr<Renderer> splitOwner = splitRenderer(700, 40);
-    Renderer& split = *splitOwner;
+    ThreeRenderers renderers(700, 40);
+    Renderer &reference = renderers.reference, &fast = renderers.fast, &split = renderers.split;
     for (bool nearCut : {false, true})
         for (bool wireframe : {false, true})
             for (bool transparent : {false, true}) {
@@ -484,11 +492,8 @@ LevelDifference levelDifference(const Image& a, const Image& b) {
 // triangles too thin for planes (interpolation.h's planeWellConditioned):
 // their pixels keep the edge crossings, the reference bits.
 TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
-    std::unique_ptr<Renderer> owner = referenceRenderer();
-    Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
-    std::unique_ptr<Renderer> batchedOwner = splitRenderer(20, 40);
-    Renderer& batched = *batchedOwner;
+    ThreeRenderers renderers(20, 40);
+    Renderer &reference = renderers.reference, &fast = renderers.fast, &batched = renderers.split;
     // About 1,400 and 27 pixels a triangle (planes from 24, binning from 32).
     for (std::size_t sphere : {48, 2800})
         for (Shading model : {Shading::Gouraud, Shading::Phong})
@@ -667,11 +672,8 @@ TEST(FastPaths, FusedTilesLeaveHomogeneousPixelsToTheShadePass) {
 // row of tiles). The spheres make almost no work items: the frame's items
 // are the big triangles' (the same frame without the spheres).
 TEST(FastPaths, BinnedFramesDrawTinyTrianglesInPlace) {
-    std::unique_ptr<Renderer> owner = referenceRenderer();
-    Renderer& reference = *owner;
-    Renderer& fast = rendererFor(Backend::Compute);
-    std::unique_ptr<Renderer> splitOwner = splitRenderer(700, 40);
-    Renderer& split = *splitOwner;
+    ThreeRenderers renderers(700, 40);
+    Renderer &reference = renderers.reference, &fast = renderers.fast, &split = renderers.split;
     const MeshPart sphere = makeSphereWithTriangles(1000);
     for (Shading model : {Shading::Triangles, Shading::Constant, Shading::Flat}) {
         SCOPED_TRACE(toString(model));
