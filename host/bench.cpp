@@ -187,24 +187,16 @@ struct Runner {
     std::unique_ptr<Renderer> renderer;
 };
 
-BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames) {
-    // One image for every frame, as a program that renders a stream of
-    // frames keeps it: after the first frame (a warm-up one, unless there
-    // are none) the wall time is the frame's and the readback's, not the
-    // first touch of a fresh allocation's pages.
-    Image image;
-    for (int i = 0; i < warmup; ++i)
-        r.render(frame, image); // pipelines compile at first use; buffers grow
+// Accumulates one renderer's timed frames of a point.
+struct PointSamples {
+    Image image; // one image for every frame (see measurePoint)
     std::vector<double> wall;
     std::vector<double> gpuFrame;
     std::vector<std::pair<std::string, std::vector<double>>> passes; // in first-seen order
-    BenchPoint p;
-    for (int i = 0; i < frames; ++i) {
-        auto start = std::chrono::steady_clock::now();
-        r.render(frame, image);
-        auto end = std::chrono::steady_clock::now();
-        wall.push_back(std::chrono::duration<double, std::milli>(end - start).count());
-        const FrameStats& stats = r.stats();
+    int attempts = 0;
+
+    void add(double wallMs, const FrameStats& stats) {
+        wall.push_back(wallMs);
         for (const PassTime& t : stats.passes) {
             if (t.name == "frame") {
                 gpuFrame.push_back(t.ms);
@@ -215,22 +207,57 @@ BenchPoint measure(Renderer& r, const FrameParams& frame, int warmup, int frames
             if (it == passes.end()) it = passes.insert(passes.end(), {t.name, {}});
             it->second.push_back(t.ms);
         }
-        p.attempts = std::max(p.attempts, stats.attempts);
+        attempts = std::max(attempts, stats.attempts);
     }
-    const FrameStats& stats = r.stats();
-    p.wallMs = figureOf(wall);
-    if (!gpuFrame.empty()) p.frameMs = figureOf(gpuFrame);
-    for (auto& [name, times] : passes)
-        p.passes.push_back({name, figureOf(times)});
-    p.deviceBytes = stats.deviceBytes;
-    p.geometryBytes = stats.geometryBytes;
-    p.intermediateBytes = stats.intermediateBytes;
-    p.workItems = stats.workItems;
-    p.batches = stats.batches;
-    p.setupRanges = stats.setupRanges;
-    p.fastPhongTriangles = stats.fastPhongTriangles;
-    p.fastPhongFallbacks = stats.fastPhongFallbacks;
-    return p;
+
+    BenchPoint point(const FrameStats& stats) const {
+        BenchPoint p;
+        p.attempts = attempts;
+        p.wallMs = figureOf(wall);
+        if (!gpuFrame.empty()) p.frameMs = figureOf(gpuFrame);
+        for (const auto& [name, times] : passes)
+            p.passes.push_back({name, figureOf(times)});
+        p.deviceBytes = stats.deviceBytes;
+        p.geometryBytes = stats.geometryBytes;
+        p.intermediateBytes = stats.intermediateBytes;
+        p.workItems = stats.workItems;
+        p.batches = stats.batches;
+        p.setupRanges = stats.setupRanges;
+        p.fastPhongTriangles = stats.fastPhongTriangles;
+        p.fastPhongFallbacks = stats.fastPhongFallbacks;
+        return p;
+    }
+};
+
+// Measures one point on every runner: each renders its warm-up frames, then
+// the runners' timed frames alternate (frame i starts with runner i mod n),
+// so that the backends' frames of a point are taken over the same seconds:
+// on a shared machine whose speed drifts (a virtual machine's neighbours), a
+// point's frames moved by up to 65 % between runs minutes apart, and with
+// one backend's points all timed before the other's, so did their ratio.
+// One image per runner for every frame, as a program that renders a stream
+// of frames keeps it: after the first frame (a warm-up one, unless there are
+// none) the wall time is the frame's and the readback's, not the first
+// touch of a fresh allocation's pages.
+std::vector<BenchPoint> measurePoint(std::vector<Runner>& runners, const FrameParams& frame, int warmup, int frames) {
+    const std::size_t n = runners.size();
+    std::vector<PointSamples> samples(n);
+    for (std::size_t b = 0; b < n; ++b)
+        for (int i = 0; i < warmup; ++i)
+            runners[b].renderer->render(frame, samples[b].image); // pipelines compile at first use; buffers grow
+    for (int i = 0; i < frames; ++i)
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t b = (std::size_t(i) + k) % n;
+            Renderer& r = *runners[b].renderer;
+            auto start = std::chrono::steady_clock::now();
+            r.render(frame, samples[b].image);
+            auto end = std::chrono::steady_clock::now();
+            samples[b].add(std::chrono::duration<double, std::milli>(end - start).count(), r.stats());
+        }
+    std::vector<BenchPoint> out;
+    for (std::size_t b = 0; b < n; ++b)
+        out.push_back(samples[b].point(runners[b].renderer->stats()));
+    return out;
 }
 
 // Fills the ratio of every point whose other backend ran at the same point.
@@ -528,7 +555,7 @@ std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std
 
     const std::size_t groups = generated ? plan.triangles.size() : 1;
     const std::size_t S = plan.sizes.size(), M = plan.models.size(), B = runners.size();
-    const std::size_t total = groups * S * M * B;
+    const std::size_t total = groups * S * M; // points, each measured on every backend
     std::size_t done = 0;
     std::vector<BenchPoint> points; // table order: group, size, model, backend
     for (std::size_t gi = 0; gi < groups; ++gi) {
@@ -547,24 +574,26 @@ std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std
         const std::string label =
             generated ? triangleLabel(g.requested) + " tris"
                       : g.mesh + " (" + std::to_string(g.geometry.triangles.size()) + " tris)";
-        std::vector<BenchPoint> group(S * M * B);
-        for (std::size_t bi = 0; bi < B; ++bi) {
-            Renderer& r = *runners[bi].renderer;
-            r.upload(g.geometry); // once per triangle count and backend, outside the timed frames
-            for (std::size_t si = 0; si < S; ++si)
-                for (std::size_t mi = 0; mi < M; ++mi) {
-                    const BenchSize size = plan.sizes[si];
-                    progress << "[" << ++done << "/" << total << "] " << label << " " << size.width << "x"
-                             << size.height << " " << toString(plan.models[mi]) << " "
-                             << toString(runners[bi].backend) << " ..." << std::flush;
-                    BenchPoint p =
-                        measure(r, frameFor(g, size, plan.models[mi], generated), plan.warmup, plan.frames);
+        std::vector<BenchPoint> group;
+        for (Runner& r : runners)
+            r.renderer->upload(g.geometry); // once per triangle count and backend, outside the timed frames
+        for (std::size_t si = 0; si < S; ++si)
+            for (std::size_t mi = 0; mi < M; ++mi) {
+                const BenchSize size = plan.sizes[si];
+                progress << "[" << ++done << "/" << total << "] " << label << " " << size.width << "x" << size.height
+                         << " " << toString(plan.models[mi]) << " ..." << std::flush;
+                std::vector<BenchPoint> measured =
+                    measurePoint(runners, frameFor(g, size, plan.models[mi], generated), plan.warmup, plan.frames);
+                for (std::size_t bi = 0; bi < B; ++bi) {
+                    Renderer& r = *runners[bi].renderer;
                     std::vector<std::string> messages = r.takeValidationMessages();
                     for (const std::string& m : messages)
                         progress << "\nvkshade: validation " << m;
                     if (!messages.empty())
                         throw RenderError(std::to_string(messages.size()) + " Vulkan validation messages");
-                    progress << " " << (p.frameMs ? format("%.2f", p.frameMs->median) : "-") << " ms\n";
+                    BenchPoint& p = measured[bi];
+                    progress << (bi == 0 ? " " : ", ") << toString(runners[bi].backend) << " "
+                             << (p.frameMs ? format("%.2f", p.frameMs->median) : "-") << " ms";
                     p.mesh = g.mesh;
                     p.trianglesRequested = g.requested;
                     p.triangles = g.geometry.triangles.size();
@@ -574,9 +603,10 @@ std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std
                     p.backend = runners[bi].backend;
                     p.device = r.deviceName();
                     p.driver = r.driverInfo();
-                    group[(si * M + mi) * B + bi] = std::move(p);
+                    group.push_back(std::move(p));
                 }
-        }
+                progress << "\n";
+            }
         setRatios(group);
         points.insert(points.end(), std::make_move_iterator(group.begin()),
                       std::make_move_iterator(group.end()));
