@@ -229,34 +229,37 @@ struct PointSamples {
     }
 };
 
-// Measures one point on every runner: each renders its warm-up frames, then
-// the runners' timed frames alternate (frame i starts with runner i mod n),
-// so that the backends' frames of a point are taken over the same seconds:
-// on a shared machine whose speed drifts (a virtual machine's neighbours), a
-// point's frames moved by up to 65 % between runs minutes apart, and with
-// one backend's points all timed before the other's, so did their ratio.
+// Measures one point on every runner, one after the other, starting with
+// runner `first`: each renders its warm-up frames, then its timed frames.
+// A point's backends are so timed seconds apart, not minutes: on a shared
+// machine whose speed drifts (a virtual machine's neighbours), a point's
+// frames moved by up to 65 % between runs minutes apart, and with one
+// backend's points all timed before the other's, so did their ratio. (Frame
+// by frame alternation was tried and dropped: each backend's frames then
+// follow the other's, and the raster backend's frames at 512x512 took
+// 40-50 % longer than back to back, the compute backend's about the same.)
 // One image per runner for every frame, as a program that renders a stream
 // of frames keeps it: after the first frame (a warm-up one, unless there are
 // none) the wall time is the frame's and the readback's, not the first
 // touch of a fresh allocation's pages.
-std::vector<BenchPoint> measurePoint(std::vector<Runner>& runners, const FrameParams& frame, int warmup, int frames) {
+std::vector<BenchPoint> measurePoint(std::vector<Runner>& runners, std::size_t first, const FrameParams& frame,
+                                     int warmup, int frames) {
     const std::size_t n = runners.size();
-    std::vector<PointSamples> samples(n);
-    for (std::size_t b = 0; b < n; ++b)
+    std::vector<BenchPoint> out(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t b = (first + k) % n;
+        Renderer& r = *runners[b].renderer;
+        PointSamples samples;
         for (int i = 0; i < warmup; ++i)
-            runners[b].renderer->render(frame, samples[b].image); // pipelines compile at first use; buffers grow
-    for (int i = 0; i < frames; ++i)
-        for (std::size_t k = 0; k < n; ++k) {
-            const std::size_t b = (std::size_t(i) + k) % n;
-            Renderer& r = *runners[b].renderer;
+            r.render(frame, samples.image); // pipelines compile at first use; buffers grow
+        for (int i = 0; i < frames; ++i) {
             auto start = std::chrono::steady_clock::now();
-            r.render(frame, samples[b].image);
+            r.render(frame, samples.image);
             auto end = std::chrono::steady_clock::now();
-            samples[b].add(std::chrono::duration<double, std::milli>(end - start).count(), r.stats());
+            samples.add(std::chrono::duration<double, std::milli>(end - start).count(), r.stats());
         }
-    std::vector<BenchPoint> out;
-    for (std::size_t b = 0; b < n; ++b)
-        out.push_back(samples[b].point(runners[b].renderer->stats()));
+        out[b] = samples.point(r.stats());
+    }
     return out;
 }
 
@@ -583,7 +586,8 @@ std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std
                 progress << "[" << ++done << "/" << total << "] " << label << " " << size.width << "x" << size.height
                          << " " << toString(plan.models[mi]) << " ..." << std::flush;
                 std::vector<BenchPoint> measured =
-                    measurePoint(runners, frameFor(g, size, plan.models[mi], generated), plan.warmup, plan.frames);
+                    measurePoint(runners, done - 1, frameFor(g, size, plan.models[mi], generated), plan.warmup,
+                                 plan.frames);
                 for (std::size_t bi = 0; bi < B; ++bi) {
                     Renderer& r = *runners[bi].renderer;
                     std::vector<std::string> messages = r.takeValidationMessages();

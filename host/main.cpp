@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
 
     BenchArgs b;
     CLI::App* bench = app.add_subcommand("bench", "Time both backends over triangle counts, image sizes and "
-                                                  "shading models, their frames alternating at each point (table on "
+                                                  "shading models, each point on both before the next (table on "
                                                   "stdout, progress on stderr)");
     bench->add_option("--triangles", b.triangles, "Generated triangle counts, e.g. 1K,16K,1M (K = 1024, M = 1048576; "
                                                   "default 1K,16K,256K,1M,4M)");

@@ -128,8 +128,8 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
     EXPECT_NE(run.err.find("[1/"), std::string::npos) << "no progress lines on stderr:\n" << run.err;
 
     const bool raster = rasterAvailable();
-    // A point is measured on both backends at once, their timed frames
-    // alternating: one progress line gives both (and there are 8 points, not 16).
+    // A point is measured on both backends before the next point: one
+    // progress line gives both (and there are 8 points, not 16).
     if (raster) {
         EXPECT_NE(run.err.find("[1/8] 1K tris 512x512 constant ... compute "), std::string::npos) << run.err;
         EXPECT_NE(run.err.find(" ms, raster "), std::string::npos) << run.err;
