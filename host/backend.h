@@ -162,6 +162,8 @@ struct BackendImpl {
     // the next call), usable as a transfer source. The Renderer reads it back
     // or copies it into an application's target.
     virtual const vk::Buffer& renderToDevice(const FrameParams& frame, FrameStats& stats) = 0;
+    // Renderer::timePasses.
+    virtual void timePasses(bool on) = 0;
 };
 
 // Caps below the device's limits (RendererOptions); 0 = none.

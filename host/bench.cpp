@@ -189,7 +189,6 @@ struct Runner {
 
 // Accumulates one renderer's timed frames of a point.
 struct PointSamples {
-    Image image; // one image for every frame (see measurePoint)
     std::vector<double> wall;
     std::vector<double> gpuFrame;
     std::vector<std::pair<std::string, std::vector<double>>> passes; // in first-seen order
@@ -209,28 +208,28 @@ struct PointSamples {
         }
         attempts = std::max(attempts, stats.attempts);
     }
-
-    BenchPoint point(const FrameStats& stats) const {
-        BenchPoint p;
-        p.attempts = attempts;
-        p.wallMs = figureOf(wall);
-        if (!gpuFrame.empty()) p.frameMs = figureOf(gpuFrame);
-        for (const auto& [name, times] : passes)
-            p.passes.push_back({name, figureOf(times)});
-        p.deviceBytes = stats.deviceBytes;
-        p.geometryBytes = stats.geometryBytes;
-        p.intermediateBytes = stats.intermediateBytes;
-        p.workItems = stats.workItems;
-        p.batches = stats.batches;
-        p.setupRanges = stats.setupRanges;
-        p.fastPhongTriangles = stats.fastPhongTriangles;
-        p.fastPhongFallbacks = stats.fastPhongFallbacks;
-        return p;
-    }
 };
 
+// Renders `frames` frames of `frame` into `image`, timing each.
+PointSamples timeFrames(Renderer& r, const FrameParams& frame, Image& image, int frames) {
+    PointSamples s;
+    for (int i = 0; i < frames; ++i) {
+        auto start = std::chrono::steady_clock::now();
+        r.render(frame, image);
+        auto end = std::chrono::steady_clock::now();
+        s.add(std::chrono::duration<double, std::milli>(end - start).count(), r.stats());
+    }
+    return s;
+}
+
 // Measures one point on every runner, one after the other, starting with
-// runner `first`: each renders its warm-up frames, then its timed frames.
+// runner `first`: each renders its warm-up frames, then its timed frames
+// with timestamps at their start and end only, then as many frames again
+// with one after every pass (Renderer::timePasses), for the pass times
+// alone: on lavapipe each timestamp costs about 30 us of the frame it
+// measures, some 0.4 ms of a compute frame of a dozen short passes (1K
+// triangles at 512x512), about 15 % of it, against the raster backend's
+// three passes.
 // A point's backends are so timed seconds apart, not minutes: on a shared
 // machine whose speed drifts (a virtual machine's neighbours), a point's
 // frames moved by up to 65 % between runs minutes apart, and with one
@@ -249,16 +248,29 @@ std::vector<BenchPoint> measurePoint(std::vector<Runner>& runners, std::size_t f
     for (std::size_t k = 0; k < n; ++k) {
         const std::size_t b = (first + k) % n;
         Renderer& r = *runners[b].renderer;
-        PointSamples samples;
+        Image image;
         for (int i = 0; i < warmup; ++i)
-            r.render(frame, samples.image); // pipelines compile at first use; buffers grow
-        for (int i = 0; i < frames; ++i) {
-            auto start = std::chrono::steady_clock::now();
-            r.render(frame, samples.image);
-            auto end = std::chrono::steady_clock::now();
-            samples.add(std::chrono::duration<double, std::milli>(end - start).count(), r.stats());
-        }
-        out[b] = samples.point(r.stats());
+            r.render(frame, image); // pipelines compile at first use; buffers grow
+        r.timePasses(false);
+        PointSamples timed = timeFrames(r, frame, image, frames);
+        r.timePasses(true);
+        PointSamples marked = timeFrames(r, frame, image, frames);
+        const FrameStats& stats = r.stats();
+        BenchPoint& p = out[b];
+        p.attempts = std::max(timed.attempts, marked.attempts);
+        p.wallMs = figureOf(timed.wall);
+        if (!timed.gpuFrame.empty()) p.frameMs = figureOf(timed.gpuFrame);
+        if (!marked.gpuFrame.empty()) p.markedFrameMs = figureOf(marked.gpuFrame);
+        for (const auto& [name, times] : marked.passes)
+            p.passes.push_back({name, figureOf(times)});
+        p.deviceBytes = stats.deviceBytes;
+        p.geometryBytes = stats.geometryBytes;
+        p.intermediateBytes = stats.intermediateBytes;
+        p.workItems = stats.workItems;
+        p.batches = stats.batches;
+        p.setupRanges = stats.setupRanges;
+        p.fastPhongTriangles = stats.fastPhongTriangles;
+        p.fastPhongFallbacks = stats.fastPhongFallbacks;
     }
     return out;
 }
@@ -313,6 +325,7 @@ Json recordJson(const BenchPoint& p, const BenchPlan& plan) {
         {"timed_frames", plan.frames},
         {"frame_ms", p.frameMs ? figureJson(*p.frameMs) : Json(nullptr)},
         {"wall_ms", figureJson(p.wallMs)},
+        {"marked_frame_ms", p.markedFrameMs ? figureJson(*p.markedFrameMs) : Json(nullptr)},
         {"passes_ms", passes},
         {"device_bytes", p.deviceBytes},
         {"geometry_bytes", p.geometryBytes},
@@ -620,7 +633,9 @@ std::vector<BenchPoint> runBench(const BenchPlan& plan, std::ostream& table, std
     table << "vkshade bench, commit " << VKSHADE_COMMIT << ": " << runners.front().renderer->deviceName()
           << " (" << runners.front().renderer->driverInfo() << "), " << plan.warmup << " warm-up + "
           << plan.frames
-          << " timed frames a point; frame = GPU timestamps, wall = host time around render()\n";
+          << " timed frames a point (+ " << plan.frames
+          << " for the passes); frame = GPU timestamps at a frame's start and end, wall = host time around "
+             "render(), passes = GPU timestamps after each pass, in frames of their own\n";
     if (const char* v = std::getenv("VKSHADE_VALIDATION"); v && *v && std::string(v) != "0")
         table << "note: VKSHADE_VALIDATION is on; times include the validation layer's overhead\n";
     table << "\n";

@@ -11,8 +11,12 @@
 //   mesh ("sphere", "torus", "fullscreen" or the scene's file name), scene (path or null),
 //   triangles_requested (null for a scene), triangles, vertices, width, height, pixels,
 //   shading, backend, warmup_frames, timed_frames,
-//   frame_ms {median, min, max} (GPU timestamps; null without them), wall_ms {median, min, max},
-//   passes_ms [{name, median, min, max}, ...] (the backend's passes, "frame" excluded),
+//   frame_ms {median, min, max} (GPU timestamps at each timed frame's start and end; null
+//   without timestamps), wall_ms {median, min, max} (the same frames),
+//   passes_ms [{name, median, min, max}, ...] (the backend's passes, "frame" excluded, from
+//   as many frames again that write a timestamp after every pass),
+//   marked_frame_ms {median, min, max} (those frames' GPU time, the timestamps' cost
+//   included; null without timestamps),
 //   device_bytes, geometry_bytes, intermediate_bytes, intermediate_bytes_per_triangle,
 //   work_items (compute's (triangle, tile) items; 0 for raster), attempts,
 //   batches (geometry batches: 1 unless the mesh exceeds one storage buffer),
@@ -94,8 +98,9 @@ struct BenchPoint {
     Shading model = Shading::Phong;
     Backend backend = Backend::Compute;
     std::string device, driver;
-    std::vector<BenchPass> passes;      // GPU time of each pass, without "frame"
+    std::vector<BenchPass> passes;      // GPU time of each pass, without "frame" (frames with pass timestamps)
     std::optional<BenchFigure> frameMs; // GPU time of the whole frame (none without timestamps)
+    std::optional<BenchFigure> markedFrameMs; // the same, of the frames with pass timestamps
     BenchFigure wallMs;                 // host time around Renderer::render, readback included
     std::size_t deviceBytes = 0, geometryBytes = 0, intermediateBytes = 0, workItems = 0;
     int attempts = 1;            // most renders a timed frame needed (compute's work list)

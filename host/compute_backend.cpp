@@ -165,6 +165,8 @@ public:
         descriptorsDirty_ = true;
     }
 
+    void timePasses(bool on) override { timer_.passes = on; }
+
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         const bool transparent = hasTransparency(f), fastPhong = usesFastPhong(f);
         checkImageSize(ctx_, f.width, f.height, kBytesPerPixel + (transparent ? kTransparencyBytesPerPixel : 0));
@@ -216,6 +218,7 @@ public:
                            fusesShading(frameModel(f), f.wireframe, transparent),
                            shadesBinnedTiles(frameModel(f), f.wireframe, transparent),
                            usesPlanes(frameModel(f), f.wireframe));
+                vk::timerEnd(timer_, cmd);
             });
             // Per range, the most items any band or peel pass needed.
             const std::size_t peels = transparent ? 1 + kMaxTransparentLayers : 1;

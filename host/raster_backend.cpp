@@ -457,6 +457,8 @@ class RasterBackend final : public BackendImpl {
         descriptorsDirty_ = true;
     }
 
+    void timePasses(bool on) override { timer_.passes = on; }
+
     const vk::Buffer& renderToDevice(const FrameParams& f, FrameStats& stats) override {
         const bool transparent = hasTransparency(f);
         if (transparent && !ctx_.fragmentStores)
@@ -708,6 +710,7 @@ class RasterBackend final : public BackendImpl {
                                &region);
         vk::timerMark(timer_, cmd, "copy");
         if (transparent) recordTransparency(cmd, f, items);
+        vk::timerEnd(timer_, cmd);
         // Results are read by copies (staging) or by the host (mapped memory).
         memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT,

@@ -247,6 +247,8 @@ std::size_t Renderer::geometryBytesUploaded() const { return impl_->geometryByte
 
 const FrameStats& Renderer::stats() const { return impl_->stats; }
 
+void Renderer::timePasses(bool on) { impl_->backend->timePasses(on); }
+
 std::vector<std::string> Renderer::takeValidationMessages() { return vk::takeValidationMessages(impl_->ctx); }
 
 } // namespace vkshade

@@ -150,7 +150,7 @@ struct PassTime {
 };
 
 struct FrameStats {
-    std::vector<PassTime> passes; // GPU timestamps per pass, then "frame" (empty without timestamps)
+    std::vector<PassTime> passes; // GPU timestamps per pass, then "frame" ("frame" alone after timePasses(false); empty without timestamps)
     std::size_t deviceBytes = 0;  // device memory the backend holds
     std::size_t geometryBytes = 0;     // of which uploaded geometry
     std::size_t intermediateBytes = 0; // of which per-frame intermediate buffers
@@ -227,6 +227,14 @@ public:
 
     // Statistics of the last render().
     const FrameStats& stats() const;
+
+    // Whether the frames from now on write a GPU timestamp after every pass
+    // (stats().passes names each pass, then "frame"; the default) or at the
+    // frame's start and end only (stats().passes holds "frame" alone). Each
+    // timestamp costs the frame it measures: on lavapipe about 30 us, some
+    // 0.4 ms of a compute frame of a dozen short passes (vkshade bench times
+    // its frames without them).
+    void timePasses(bool on);
 
     // Validation-layer messages since the last call (empty without validation).
     std::vector<std::string> takeValidationMessages();

@@ -192,6 +192,7 @@ TEST(Bench, QuickSweepWritesCompleteRecords) {
 
         expectFigure(field(r, "frame_ms"), "frame_ms");
         expectFigure(field(r, "wall_ms"), "wall_ms");
+        expectFigure(field(r, "marked_frame_ms"), "marked_frame_ms"); // the frames that time the passes
         ASSERT_TRUE(field(r, "passes_ms").is_array());
         EXPECT_FALSE(field(r, "passes_ms").empty());
         for (const json& pass : field(r, "passes_ms")) {

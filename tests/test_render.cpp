@@ -193,6 +193,49 @@ TEST(Determinism, SameSceneSameBytes) {
                            [](const glm::vec4& x, const glm::vec4& y) { return std::memcmp(&x, &y, sizeof x) == 0; }));
 }
 
+// Renderer::timePasses(false): a frame writes a timestamp at its start and
+// end only, and stats() gives its time alone; back on, every pass again.
+// The image is the same either way. Both backends, and the compute backend
+// in bands too (its last pass is then a band copy).
+TEST(Timing, PassTimestampsCanBeLeftOut) {
+    Scene scene = basicScene(200, 150, {1.5f, 1.0f, 2.5f});
+    addObject(scene, Shading::Phong);
+    Geometry g = buildGeometry(scene, std::vector<Mesh>{meshOf(makeSphere(1.0f, 20, 40))});
+    RendererOptions banded;
+    banded.validation = true;
+    banded.maxBandRows = 40;
+    Renderer bands(banded);
+    const std::pair<Renderer*, const char*> all[] = {
+        {&rendererFor(Backend::Compute), "compute"}, {&bands, "compute in bands"}, {&rendererFor(Backend::Raster), "raster"}};
+    for (auto [r, label] : all) {
+        SCOPED_TRACE(label);
+        r->upload(g);
+        const FrameParams frame = frameFromScene(scene, g);
+        Image marked = r->render(frame);
+        const std::vector<PassTime> passes = r->stats().passes;
+        ASSERT_GE(passes.size(), 3u) << "too few passes timed";
+        EXPECT_EQ(passes.back().name, "frame");
+        double sum = 0.0;
+        for (std::size_t i = 0; i + 1 < passes.size(); ++i) sum += passes[i].ms;
+        EXPECT_NEAR(sum, passes.back().ms, 1e-6 * passes.back().ms + 1e-9) << "the passes do not add up to the frame";
+        if (r == &bands) {
+            EXPECT_EQ(passes[passes.size() - 2].name, "band copy");
+        }
+        r->timePasses(false);
+        Image unmarked = r->render(frame);
+        ASSERT_EQ(r->stats().passes.size(), 1u) << "pass times with timePasses(false)";
+        EXPECT_EQ(r->stats().passes[0].name, "frame");
+        EXPECT_GT(r->stats().passes[0].ms, 0.0);
+        ASSERT_EQ(unmarked.pixels.size(), marked.pixels.size());
+        EXPECT_EQ(std::memcmp(unmarked.pixels.data(), marked.pixels.data(), marked.pixels.size() * sizeof(glm::vec4)), 0)
+            << "the image depends on the pass timestamps";
+        r->timePasses(true);
+        r->render(frame);
+        EXPECT_EQ(r->stats().passes.size(), passes.size()) << "pass times not back";
+        expectNoValidationMessages({r});
+    }
+}
+
 TEST(Sizes, OneTriangleFills4K) {
     // A triangle larger than the view: every pixel of 3840x2160 is covered.
     MeshPart p;

@@ -37,6 +37,8 @@ void timerBegin(Timer& t, VkCommandBuffer cmd) {
     t.used = 0;
     t.names.clear();
     t.overflowed = false;
+    t.unmarked = false;
+    t.marking = t.passes;
     if (!t.supported) return;
     vkCmdResetQueryPool(cmd, t.pool, 0, t.capacity);
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, t.pool, t.used++);
@@ -44,12 +46,27 @@ void timerBegin(Timer& t, VkCommandBuffer cmd) {
 
 void timerMark(Timer& t, VkCommandBuffer cmd, const char* name) {
     if (!t.supported) return;
+    if (!t.marking) {
+        t.unmarked = true;
+        return;
+    }
     if (t.used >= t.capacity) {
         t.overflowed = true;
         return;
     }
     vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, t.pool, t.used++);
     t.names.push_back(name);
+}
+
+void timerEnd(Timer& t, VkCommandBuffer cmd) {
+    if (!t.supported || t.marking || !t.unmarked) return;
+    t.unmarked = false;
+    if (t.used >= t.capacity) {
+        t.overflowed = true;
+        return;
+    }
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, t.pool, t.used++);
+    t.names.push_back("frame end");
 }
 
 std::vector<PassTime> timerRead(const Timer& t, const Context& ctx) {
@@ -59,7 +76,7 @@ std::vector<PassTime> timerRead(const Timer& t, const Context& ctx) {
     VK_CHECK(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used, ticks.size() * sizeof(std::uint64_t),
                                    ticks.data(), sizeof(std::uint64_t),
                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    for (std::uint32_t k = 1; k < t.used; ++k) {
+    for (std::uint32_t k = 1; t.marking && k < t.used; ++k) {
         double ms = double(ticks[k] - ticks[k - 1]) * t.periodNs * 1e-6;
         auto same = std::find_if(out.begin(), out.end(), [&](const PassTime& p) { return p.name == t.names[k - 1]; });
         if (same != out.end())
