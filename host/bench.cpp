@@ -251,9 +251,15 @@ std::vector<BenchPoint> measurePoint(std::vector<Runner>& runners, std::size_t f
         Image image;
         for (int i = 0; i < warmup; ++i)
             r.render(frame, image); // pipelines compile at first use; buffers grow
-        r.timePasses(false);
-        PointSamples timed = timeFrames(r, frame, image, frames);
-        r.timePasses(true);
+        PointSamples timed;
+        {
+            struct PassesBack { // on again however the frames end
+                Renderer& r;
+                ~PassesBack() { r.timePasses(true); }
+            } back{r};
+            r.timePasses(false);
+            timed = timeFrames(r, frame, image, frames);
+        }
         PointSamples marked = timeFrames(r, frame, image, frames);
         const FrameStats& stats = r.stats();
         BenchPoint& p = out[b];
