@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     bench->add_option("--size", b.sizes, "Image sizes, e.g. 512x512,1920x1080 (default 512x512,1920x1080,3840x2160)");
     bench->add_option("--shading", b.shading, "Shading models (default constant,flat,gouraud,phong)");
     bench->add_option("--backend", b.backends, "Backends (default compute,raster)");
-    bench->add_option("--frames", b.frames, "Timed frames per point (default 10)");
+    bench->add_option("--frames", b.frames, "Timed frames per point, and as many again for the pass times (default 10)");
     bench->add_option("--warmup", b.warmup, "Untimed frames per point before them (default 3)");
     bench->add_option("--device", b.device, "Vulkan device: index or name substring (VKSHADE_DEVICE overrides)");
     bench->add_option("--json", b.json, "Write one JSON record per point to FILE (JSON Lines)");
