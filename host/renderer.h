@@ -150,7 +150,9 @@ struct PassTime {
 };
 
 struct FrameStats {
-    std::vector<PassTime> passes; // GPU timestamps per pass, then "frame" ("frame" alone after timePasses(false); empty without timestamps)
+    // GPU timestamps per pass, then "frame" ("frame" alone after
+    // timePasses(false); empty without timestamps).
+    std::vector<PassTime> passes;
     std::size_t deviceBytes = 0;  // device memory the backend holds
     std::size_t geometryBytes = 0;     // of which uploaded geometry
     std::size_t intermediateBytes = 0; // of which per-frame intermediate buffers

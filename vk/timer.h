@@ -2,8 +2,8 @@
 // end of pass k. Times come back in milliseconds from the device's period.
 // With `passes` off a frame writes two timestamps, its start and its end:
 // each timestamp costs the frame it measures (on lavapipe about 30 us, a
-// flush of the queue's work), which in a frame of a dozen short passes is a
-// tenth of it.
+// flush of the queue's work), which in a frame of a dozen short passes is
+// more than a tenth of it.
 #pragma once
 
 #include <cstdint>
@@ -50,10 +50,9 @@ struct PassTime {
 // Reads the timestamps of a completed submission: one entry per pass name
 // (the sum over the passes of that name, in order of first appearance; none
 // with t.passes off) and a final "frame" entry from the first to the last
-// timestamp. Empty when the
-// queue does not support timestamps, or when a mark found the pool full: the
-// passes after it, and so the frame's end, went unmeasured, and a frame time
-// that leaves them out would understate it.
+// timestamp. Empty when the queue does not support timestamps, or when a
+// mark found the pool full: the passes after it, and so the frame's end,
+// went unmeasured, and a frame time that leaves them out would understate it.
 std::vector<PassTime> timerRead(const Timer& t, const Context& ctx);
 
 } // namespace vk
