@@ -63,8 +63,8 @@ constexpr std::size_t kTransparencyBytesPerPixel = 16 + 8 + 8;
 // (8 bytes each) and what one storage buffer holds; beyond that a batch's
 // triangles go through setup and raster in several ranges.
 constexpr std::size_t kMaxWorkItems = std::size_t(1) << 28;
-// A binned item's record (bins.comp): three uvec4.
-constexpr std::size_t kBinRecordBytes = 48;
+// A binned item's record (bins.comp): four uvec4 (bins_pass.h's kRecordTexels).
+constexpr std::size_t kBinRecordBytes = 64;
 
 // A range of one batch's triangles that goes through setup -> args -> raster
 // with the work list to itself.
@@ -272,6 +272,7 @@ private:
         // The raster pass shading lone tiles (fusesShading): [binning][planes] (usesPlanes).
         vk::Program rasterFused[2][2];
         vk::Program binTilesFused;  // the binned raster pass shading fresh tiles (fusesShading and binning)
+        vk::Program binScatterFused; // binning's scatter writing each record's colour for binTilesFused
         vk::Program planes;         // planes.comp (usesPlanes)
         vk::Program shadePlanes, shadePairsPlanes; // shade and shadePairs from the planes (usesPlanes)
     };
@@ -562,6 +563,11 @@ private:
                                                n,     t, 2,       positional, 0, 1, interpolation};
         if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
             create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1, binsFusedSpec);
+        std::array<std::uint32_t, std::size(binsFusedSpec)> scatterSpec;
+        std::copy(std::begin(binsFusedSpec), std::end(binsFusedSpec), scatterSpec.begin());
+        scatterSpec[10] = 1; // bins.comp's kBinScatter
+        if (shadesBinnedTiles(model, wireframe, transparency) && !p.binScatterFused.pipeline)
+            create(p.binScatterFused, ctx_, layout_, kSpv_bins_fused_comp, kGroupSize1D, 1, scatterSpec);
         return p;
     }
 
@@ -657,6 +663,7 @@ private:
         bool indirectSetup = false;            // the setup dispatch comes from peelArgs_ (the peel passes)
         const vk::Program* binTiles = nullptr; // the items of tiles with several go through bins.comp (this
                                                // binned raster pass) before `raster`
+        const vk::Program* binScatter = nullptr; // binning's scatter (with binTiles)
     };
 
     // Setup, clip, args and raster over range r (its batch's set bound), then
@@ -700,7 +707,7 @@ private:
         // The items of unclipped triangles, then those of clipped ones (raster.comp).
         // With binning, the items of tiles with several go through bins.comp
         // first, and the raster pass takes the others only.
-        if (p.binTiles) recordBins(cmd, push, *p.binTiles);
+        if (p.binTiles) recordBins(cmd, push, *p.binScatter, *p.binTiles);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.raster->pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         passBarrier(cmd); // both update the visibility buffer
@@ -743,7 +750,7 @@ private:
     // records (the binned raster pass `tiles`). push: the indirect passes'
     // (the args pass's); the raster pass after this one gets it with the
     // record capacity.
-    void recordBins(VkCommandBuffer cmd, PassPush push, const vk::Program& tiles) {
+    void recordBins(VkCommandBuffer cmd, PassPush push, const vk::Program& scatter, const vk::Program& tiles) {
         push.first = std::uint32_t(recordCapacity_);
         vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
         // Each pass's writes are visible to the indirect reads after it: the
@@ -757,7 +764,7 @@ private:
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binScan_.pipeline);
         vkCmdDispatch(cmd, 1, 1, 1);
         barrier();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, binScatter_.pipeline);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scatter.pipeline);
         vkCmdDispatchIndirect(cmd, counters_.buffer, offsetof(Counters, rasterArgs));
         barrier();
         PassPush args = push;
@@ -831,12 +838,15 @@ private:
             const vk::Program* raster = binning() ? &rasterBinned_ : shadeByTiles() ? &rasterExclusive_ : &raster_;
             if (fused) raster = &passes.rasterFused[binning() ? 1 : 0][planes ? 1 : 0];
             const vk::Program* binTiles = nullptr;
+            const vk::Program* binScatter = nullptr;
             if (binning()) binTiles = fusedBins ? &passes.binTilesFused : &binTiles_[texelLoads() ? 1 : 0];
+            if (binning()) binScatter = fusedBins ? &passes.binScatterFused : &binScatter_;
             for (; r < ranges_.size() && ranges_[r].batch == b; ++r)
                 rasterizeRange(cmd,
                                {binning() ? &passes.setupBinning : spans ? &passes.setupSpans : &passes.setup,
                                 &passes.clip, raster,
-                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binTiles},
+                                shadeByTiles() ? &rasterExclusiveClipped_ : &rasterClipped_, false, binTiles,
+                                binScatter},
                                r, band * ranges_.size() + r, 0, bandFirst, bandRows);
         }
 
@@ -1127,7 +1137,7 @@ private:
         vk::createBuffer(planes_, ctx_, planesBytes(), kTexelReadUsage, vk::MemoryUse::Device);
     }
 
-    // Binning's records (bins.comp), 48 bytes an item: as many as the work
+    // Binning's records (bins.comp), 64 bytes an item: as many as the work
     // list's items at most, grown to fit a frame's (refit), from a first
     // guess of every tile of the image twice.
     void ensureRecords() {
@@ -1257,7 +1267,7 @@ private:
                  {&m.vertex, &m.setup, &m.setupSpans, &m.setupBinning, &m.clip, &m.shade[0], &m.shade[1], &m.shadePairs[0],
                   &m.shadePairs[1], &m.layer[0], &m.layer[1], &m.homogeneous[0], &m.homogeneous[1],
                   &m.peelSetup, &m.peelClip, &m.rasterFused[0][0], &m.rasterFused[0][1], &m.rasterFused[1][0], &m.rasterFused[1][1],
-                  &m.binTilesFused, &m.planes,
+                  &m.binTilesFused, &m.binScatterFused, &m.planes,
                   &m.shadePlanes, &m.shadePairsPlanes})
                 vk::destroyProgram(*p, ctx_);
         passes_.clear();

@@ -32,7 +32,8 @@
 // with them.
 // bins_fused.comp (VKSHADE_FUSED_BINS) compiles the binned raster pass with
 // fused.h's shading of a fresh tile, in a module of its own (lavapipe
-// compiles every function of a module into each of its pipelines).
+// compiles every function of a module into each of its pipelines), and the
+// scatter that writes each record's colour for it.
 #include "texels.h"
 #ifdef VKSHADE_FUSED_BINS
 #include "fused.h"
@@ -140,6 +141,10 @@ void scan() {
 // two never meet, not even in a frame that overflows (a failed attempt still
 // runs every pass: a record overwritten by list entries would name
 // triangles that do not exist).
+// A record's texels: the triangle's corners, depth plane and index, then
+// (written by bins_fused.comp's scatter, read by its binned pass) its colour.
+const uint kRecordTexels = 4u;
+
 void scatter() {
     uint i = linearIndex();
     if (i >= min(counters.workCount, frame.counts.w)) return;
@@ -155,9 +160,24 @@ void scatter() {
     if (!setupTriangle(triangleAt(item.x), s)) return; // never: the setup pass made the item
     uint r = atomicAdd(tileItems[cursorWord(tileItemIndex(tile))], 1u);
     if (r >= push.first) return;
-    binRecords[3u * r] = uvec4(s.v[0], s.v[1]);
-    binRecords[3u * r + 1u] = uvec4(s.v[2], floatBitsToUint(s.depthPlane.xy));
-    binRecords[3u * r + 2u] = uvec4(floatBitsToUint(s.depthPlane.z), floatBitsToUint(s.depthOrigin), push.base + item.x);
+    binRecords[kRecordTexels * r] = uvec4(s.v[0], s.v[1]);
+    binRecords[kRecordTexels * r + 1u] = uvec4(s.v[2], floatBitsToUint(s.depthPlane.xy));
+    binRecords[kRecordTexels * r + 2u] =
+        uvec4(floatBitsToUint(s.depthPlane.z), floatBitsToUint(s.depthOrigin), push.base + item.x);
+#ifdef VKSHADE_FUSED_BINS
+    // The triangle's colour for the binned pass's fresh tiles: the models
+    // taken there (constant, flat) give a triangle one colour at every pixel,
+    // so this is the colour the shade pass would give each pixel it wins.
+    if (kFusedShading && !frameMayInterpolate()) {
+        TriangleData d = loadTriangle(item.x);
+        RowCrossings unused;
+        vec3 color, unusedColor;
+        bool homogeneous, unusedH; // false: these models do not interpolate
+        uint64_t key = uint64_t(push.base + item.x);
+        shadeTriangleRow(d, unused, false, key, key, ivec2(0), ivec2(0), color, unusedColor, homogeneous, unusedH);
+        binRecords[kRecordTexels * r + 3u] = uvec4(floatBitsToUint(color), 0u);
+    }
+#endif
 }
 
 uvec4 recordAt(uint i) {
@@ -196,10 +216,20 @@ void rasterTile() {
     [[unroll]] for (int i = 0; i < int(kTileSize); ++i)
         if (i < reads) keys[i] = keyAt(index + uint(i));
     uint changed = 0u;
+#ifdef VKSHADE_FUSED_BINS
+    // Each pixel's colour with its key: the winning record's (a fresh tile's
+    // colours are stored from these; other tiles' are not used).
+    vec3 colors[kTileSize];
+    [[unroll]] for (int i = 0; i < int(kTileSize); ++i) colors[i] = vec3(0.0);
+#endif
     int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2, py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
     float dy = float(y) + 0.5;
     for (uint r = first; r < last; ++r) {
-        uvec4 a = recordAt(3u * r), b = recordAt(3u * r + 1u), c = recordAt(3u * r + 2u);
+        uvec4 a = recordAt(kRecordTexels * r), b = recordAt(kRecordTexels * r + 1u),
+              c = recordAt(kRecordTexels * r + 2u);
+#ifdef VKSHADE_FUSED_BINS
+        vec3 color = uintBitsToFloat(recordAt(kRecordTexels * r + 3u).xyz);
+#endif
         ivec2 v0 = ivec2(a.xy), v1 = ivec2(a.zw), v2 = ivec2(b.xy);
         vec4 plane = vec4(uintBitsToFloat(b.zw), uintBitsToFloat(c.x), 0.0);
         vec2 origin = uintBitsToFloat(c.yz);
@@ -224,6 +254,9 @@ void rasterTile() {
             if (covered && z < 1.0 && k < keys[i]) {
                 keys[i] = k;
                 changed |= 1u << i;
+#ifdef VKSHADE_FUSED_BINS
+                colors[i] = color;
+#endif
             }
         }
     }
@@ -238,20 +271,12 @@ void rasterTile() {
     bool shaded = kFusedShading && !frameMayInterpolate() && (listed & kFreshTile) != 0u &&
                   last - first == tileItemsAt(countWord(t));
     for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
-        // An if, not a loop of one trip around the shading: NIR unrolls no
-        // loop that holds another.
-        [[unroll]] for (int i = 0; i < int(kTileSize); ++i) {
-            if (((changed >> i) & 1u) != 0u) {
-                TriangleData d = loadTriangle(uint(keys[i] & 0xffffffffUL) - push.base);
-                RowCrossings unused;
-                vec3 color, unusedColor;
-                bool homogeneous, unusedH; // false: the models taken here do not interpolate
-                ivec2 pixel = ivec2(x0 + i, y);
-                shadeTriangleRow(d, unused, false, keys[i], keys[i], pixel, pixel, color, unusedColor, homogeneous,
-                                 unusedH);
-                colorOut[index + uint(i)] = vec4(color, 1.0);
-            }
-        }
+        // The winning records' colours (the scatter's, the same expression
+        // the shade pass evaluates: one load a record, not one a pixel:
+        // 1K triangles, constant shading, frame minima in four alternated
+        // runs, 1920x1080 9.3-9.6 -> 7.8-9.2 ms, 3840x2160 32-36 -> 24-27).
+        [[unroll]] for (int i = 0; i < int(kTileSize); ++i)
+            if (((changed >> i) & 1u) != 0u) colorOut[index + uint(i)] = vec4(colors[i], 1.0);
         if (gl_LocalInvocationID.x == 0u) flagTile(t, kTileShaded); // the other rows' stores are this pass's too
     }
     if (shaded) return;
