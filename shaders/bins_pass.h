@@ -272,9 +272,10 @@ void rasterTile() {
                   last - first == tileItemsAt(countWord(t));
     for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
         // The winning records' colours (the scatter's, the same expression
-        // the shade pass evaluates: one load a record, not one a pixel:
-        // 1K triangles, constant shading, frame minima in four alternated
-        // runs, 1920x1080 9.3-9.6 -> 7.8-9.2 ms, 3840x2160 32-36 -> 24-27).
+        // the shade pass evaluates: one load a record, not three a pixel:
+        // 1K triangles, constant shading, frame minima in three sets of
+        // alternated runs, 1920x1080 9.3-12.0 -> 7.8-9.2 ms, 3840x2160
+        // 32-36 -> 24-34; flat about even).
         [[unroll]] for (int i = 0; i < int(kTileSize); ++i)
             if (((changed >> i) & 1u) != 0u) colorOut[index + uint(i)] = vec4(colors[i], 1.0);
         if (gl_LocalInvocationID.x == 0u) flagTile(t, kTileShaded); // the other rows' stores are this pass's too
