@@ -384,18 +384,29 @@ private:
     // Whether the binned raster pass shades the fresh tiles whose items are
     // all binned (bins_fused.comp), too, in a frame whose raster pass shades
     // lone tiles (fusesShading): for constant and flat shading, whose colour
-    // is one read per pixel. Measured on lavapipe (1K triangles, three
-    // alternated runs, frame medians): constant at 3840x2160 59.6-70.8 ->
+    // is one read per record, and Gouraud from its planes. Measured on
+    // lavapipe (1K triangles, three alternated runs, frame medians): constant at 3840x2160 59.6-70.8 ->
     // 52.2-58.1 ms, at 1920x1080 19.6-26.2 -> 16.6-19.3; flat 60.3-65.7 ->
-    // 51.0-53.7 and 18.4-25.4 -> 17.0-19.7. Gouraud and Phong shading there
-    // cost more than in the shade pass (raster + shade passes, Gouraud at
+    // 51.0-53.7 and 18.4-25.4 -> 17.0-19.7. Gouraud and Phong shading there,
+    // from each pixel's winning triangle once the keys were final, cost
+    // more than in the shade pass (raster + shade passes, Gouraud at
     // 3840x2160 51-59 -> 58-68, Phong 99-113 -> 142-157): an invocation takes
     // a row of the tile, its 16 pixels in turn. Loading a row's triangle once
     // for its run of pixels (and Gouraud's edge crossings once) gained
     // nothing for constant shading, lost for flat, and left Gouraud slower.
+    // Gouraud from its planes (usesPlanes) is taken there too, in frames of
+    // at least kBinnedGouraudMinPixelsPerTriangle pixels a triangle
+    // (config.h): the pass reads each record's planes and evaluates them at
+    // the row's 16 pixels as it tests them, a few products a pixel and
+    // record (three alternated rounds, frame medians: 1K triangles at
+    // 1920x1080 8.9 -> 7.5 ms, at 3840x2160 32.1 -> 24.8; 16K at 3840x2160
+    // 42.0 -> 37.5).
     bool shadesBinnedTiles(std::uint32_t model, bool wireframe, bool transparency) const {
+        const bool gouraud = model == kShadingGouraud && usesPlanes(model, wireframe) &&
+                             std::uint64_t(width_) * height_ >=
+                                 std::uint64_t(kBinnedGouraudMinPixelsPerTriangle) * geometry_.triangleCount;
         return binning() && fusesShading(model, wireframe, transparency) &&
-               (model == kShadingConstant || model == kShadingFlat);
+               (model == kShadingConstant || model == kShadingFlat || gouraud);
     }
 
     // Whether the passes read their hot inputs through the texel views
@@ -558,9 +569,10 @@ private:
         if (fused && !p.rasterFused[binned][planes].pipeline)
             create(p.rasterFused[binned][planes], ctx_, layout_, kSpv_raster_fused_comp, kGroupSize1D, 1, fusedSpec);
         // The binned raster pass that shades fresh tiles: binTiles_'s
-        // constants with the same (12 is bins.comp's pass).
+        // constants with the same (12 is bins.comp's pass; 17 the planes,
+        // Gouraud's there).
         const std::uint32_t binsFusedSpec[] = {model, 0, storage, lighting,   0, 0, kEveryTriangle, 0,
-                                               n,     t, 2,       positional, 0, 1, interpolation};
+                                               n,     t, 2,       positional, 0, 1, interpolation, planes};
         if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
             create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1, binsFusedSpec);
         std::array<std::uint32_t, std::size(binsFusedSpec)> scatterSpec;

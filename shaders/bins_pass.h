@@ -40,6 +40,17 @@
 #endif
 #include "raster.h"
 
+#ifdef VKSHADE_FUSED_BINS
+// Whether the fused binned pass shades Gouraud from the triangles' planes
+// (fused.h's kPlanes, in a frame of Gouraud alone: the compute backend's
+// shadesBinnedTiles), evaluated record by record at each pixel of the row;
+// else (constant, flat) each record carries its colour. (A function, not a
+// global of the constants: see shade.comp's kPlanes.)
+bool gouraudPlanes() {
+    return kFusedShading && kPlanes && kFrameModel == kShadingGouraud;
+}
+#endif
+
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 
 const uint kBinScan = 0u, kBinScatter = 1u, kBinTiles = 2u;
@@ -221,6 +232,7 @@ void rasterTile() {
     // colours are stored from these; other tiles' are not used).
     vec3 colors[kTileSize];
     [[unroll]] for (int i = 0; i < int(kTileSize); ++i) colors[i] = vec3(0.0);
+    bool planesHold = true; // Gouraud: every record's triangle has its planes (else the tile keeps its keys)
 #endif
     int64_t px = int64_t(x0) * kSubpixelOne + kSubpixelOne / 2, py = int64_t(y) * kSubpixelOne + kSubpixelOne / 2;
     float dy = float(y) + 0.5;
@@ -228,7 +240,22 @@ void rasterTile() {
         uvec4 a = recordAt(kRecordTexels * r), b = recordAt(kRecordTexels * r + 1u),
               c = recordAt(kRecordTexels * r + 2u);
 #ifdef VKSHADE_FUSED_BINS
-        vec3 color = uintBitsToFloat(recordAt(kRecordTexels * r + 3u).xyz);
+        // Constant and flat: the record's colour. Gouraud: the triangle's
+        // planes (by its global index, the key's), whose value at each
+        // pixel is computed below, kept where the record wins: a few
+        // products a pixel and record, where the shade pass pays per
+        // pixel for reading its key and its triangle's planes again.
+        vec3 color = vec3(0.0);
+        vec4 p0 = vec4(0.0), p1 = vec4(0.0), p2 = vec4(0.0), p3 = vec4(0.0);
+        if (gouraudPlanes()) {
+            p0 = planeAt(c.w, 0u);
+            p1 = planeAt(c.w, 1u);
+            p2 = planeAt(c.w, 2u);
+            p3 = planeAt(c.w, 3u);
+            planesHold = planesHold && planesHoldFor(p2);
+        } else {
+            color = uintBitsToFloat(recordAt(kRecordTexels * r + 3u).xyz);
+        }
 #endif
         ivec2 v0 = ivec2(a.xy), v1 = ivec2(a.zw), v2 = ivec2(b.xy);
         vec4 plane = vec4(uintBitsToFloat(b.zw), uintBitsToFloat(c.x), 0.0);
@@ -251,6 +278,9 @@ void rasterTile() {
             float z = plane.x + plane.y * (float(x0 + i) + 0.5 - origin.x) + plane.z * (dy - origin.y);
             z = max(z, 0.0);
             uint64_t k = (uint64_t(floatBitsToUint(z)) << 32) | uint64_t(c.w);
+#ifdef VKSHADE_FUSED_BINS
+            if (gouraudPlanes()) color = planeIntensity(p0, p1, p2, p3, ivec2(x0 + i, y));
+#endif
             if (covered && z < 1.0 && k < keys[i]) {
                 keys[i] = k;
                 changed |= 1u << i;
@@ -267,12 +297,15 @@ void rasterTile() {
     // would give them, instead of the keys; its flag tells the shade pass to
     // leave it. (The frame's passes after this one read no keys.)
     // (The host takes this pass for constant and flat shading, which need no
-    // homogeneous interpolation: the models that interpolate keep their keys.)
-    bool shaded = kFusedShading && !frameMayInterpolate() && (listed & kFreshTile) != 0u &&
-                  last - first == tileItemsAt(countWord(t));
+    // homogeneous interpolation, and for Gouraud from the planes, which
+    // needs none where they hold: a tile with a record whose triangle has
+    // none, which the homogeneous pass takes, keeps its keys.)
+    bool shaded = kFusedShading && (!frameMayInterpolate() || (gouraudPlanes() && planesHold)) &&
+                  (listed & kFreshTile) != 0u && last - first == tileItemsAt(countWord(t));
     for (uint once = shaded ? 1u : 0u; once > 0u; --once) {
         // The winning records' colours (the scatter's, the same expression
-        // the shade pass evaluates: one load a record, not three a pixel:
+        // the shade pass evaluates, or Gouraud's planePixelValue: one load a
+        // record, not three a pixel:
         // 1K triangles, constant shading, frame minima in three sets of
         // alternated runs, 1920x1080 9.3-12.0 -> 7.8-9.2 ms, 3840x2160
         // 32-36 -> 24-34; flat about even).

@@ -106,6 +106,17 @@ VKSHADE_CONST(uint, kBinningInPlacePixels, 16u);
 // binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
 // invocation's loops after about 65K iterations in all.
 VKSHADE_CONST(uint, kMaxBinnedItems, 2048u);
+// The binned pass shades Gouraud's fresh tiles from the planes (the compute
+// backend's shadesBinnedTiles) in frames with at least this many pixels per
+// triangle: it evaluates every record's planes at each pixel of the row,
+// where the shade pass evaluates the winner's alone, so it pays per record.
+// Measured on lavapipe (alternated runs, frame medians / minima): at 128
+// pixels a triangle it loses (16K triangles at 1920x1080 17.3 / 13.8 ->
+// 19.3 / 14.7 ms, default.json there 11.3 / 9.5 -> 12.0 / 10.1; 64K at
+// 3840x2160 even, 67.5 / 57.8 -> 64.2 / 58.0); from about 500 it gains
+// (16K at 3840x2160 42.0 -> 37.5, 4K at 1920x1080 14.3 / 12.3 -> 9.7 /
+// 9.4, 1K at 1920x1080 8.9 -> 7.5, 1K at 512x512, 273 each, 2.87 -> 2.70).
+VKSHADE_CONST(uint, kBinnedGouraudMinPixelsPerTriangle, 256u);
 
 // Triangles one setup invocation handles in turn (amortises its fixed cost),
 // at most; fewer when that would leave fewer than kSetupMinGroups workgroups

@@ -214,6 +214,21 @@ Varying pixelValue(TriangleData d, RowCrossings c, ivec2 pixel, out bool homogen
     return r;
 }
 
+// Whether a triangle's planes hold (plane2.w, planes.comp's mark).
+bool planesHoldFor(vec4 plane2) {
+    return plane2.w != 0.0;
+}
+
+// Gouraud's intensity at a pixel centre from the triangle's first four
+// planes, as planePixelValue gives it (.a): for the fused binned pass,
+// which reads the planes record by record (bins_pass.h).
+vec3 planeIntensity(vec4 plane0, vec4 plane1, vec4 plane2, vec4 plane3, ivec2 pixel) {
+    vec2 q = vec2(pixel) + 0.5 - plane0.xy;
+    vec3 a = planeValue(plane1.xyz, plane2.xyz, plane3.xyz, q);
+    if (perspectiveMode()) a /= planeValue(plane0.z, plane0.w, plane1.w, q);
+    return a;
+}
+
 // The value at a pixel centre from the triangle's planes (kPlanes); fails
 // (homogeneous: the pixel is left to the homogeneous pass, which takes the
 // corners) where the planes do not hold: a corner at or behind the eye, or
@@ -230,7 +245,7 @@ Varying planePixelValue(TriangleData d, ivec2 pixel, out bool homogeneous) {
         r.a /= r.w;
         r.b /= r.w;
     }
-    homogeneous = d.plane2.w == 0.0;
+    homogeneous = !planesHoldFor(d.plane2);
     return r;
 }
 

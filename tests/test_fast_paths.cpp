@@ -388,7 +388,8 @@ TEST(FastPaths, BinnedTilesGiveTheReferenceBits) {
 // and one band, the raster pass shades the lone item of a fresh tile itself
 // (raster_pass.h's kFusedShading) with the shade pass's code, and with
 // constant and flat shading the binned raster pass a fresh tile whose items
-// are all binned (not the clip pass's: bins_pass.h): the reference
+// are all binned (not the clip pass's: bins_pass.h; Gouraud's from the
+// planes: PlanesAgreeWithTheEdgeScanlineForm): the reference
 // bits, and the keys' (fusedShading off), in each of those models (Gouraud
 // and Phong in both interpolations), with a point and a directional light, over tiles of one
 // triangle (the backdrop, the big triangles' insides) beside tiles of
@@ -490,10 +491,17 @@ LevelDifference levelDifference(const Image& a, const Image& b) {
 // triangle with a corner behind the eye (no window-space corners, no
 // planes: the homogeneous pass); a triangle the near plane cuts. Then
 // triangles too thin for planes (interpolation.h's planeWellConditioned):
-// their pixels keep the edge crossings, the reference bits.
+// their pixels keep the edge crossings, the reference bits. Where Gouraud
+// bins, the binned pass shades fresh tiles from the planes itself
+// (bins_pass.h): the same bits as the shade pass's planes
+// (RendererOptions::fusedShading off), slivers and all.
 TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
     ThreeRenderers renderers(20, 40);
     Renderer &reference = renderers.reference, &fast = renderers.fast, &batched = renderers.split;
+    RendererOptions unfusedOptions;
+    unfusedOptions.validation = true;
+    unfusedOptions.fusedShading = false;
+    Renderer keys(unfusedOptions);
     // About 1,400 and 27 pixels a triangle (planes from 24, binning from 32).
     for (std::size_t sphere : {48, 2800})
         for (Shading model : {Shading::Gouraud, Shading::Phong})
@@ -513,6 +521,12 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
                 EXPECT_LE(d.most, 1) << "a channel more than one level from the edge-scanline form";
                 EXPECT_LE(d.pixels, image.pixels.size() / 100) << d.pixels << " pixels differ";
                 EXPECT_GT(differingPixels(image, expected), 0u) << "no bit differs: are the planes used?";
+                EXPECT_EQ(fast.stats().fusedBinnedTiles, sphere == 48 && model == Shading::Gouraud);
+                keys.upload(b.geometry);
+                Image unfused = keys.render(frameFromScene(b.scene, b.geometry));
+                EXPECT_TRUE(keys.stats().planes);
+                EXPECT_FALSE(keys.stats().fusedBinnedTiles);
+                EXPECT_EQ(differingPixels(image, unfused), 0u) << "pixels that differ from the shade pass's planes";
                 batched.upload(b.geometry);
                 Image parts = batched.render(frameFromScene(b.scene, b.geometry));
                 EXPECT_GT(batched.stats().batches, 1u);
@@ -565,8 +579,9 @@ TEST(FastPaths, PlanesAgreeWithTheEdgeScanlineForm) {
         auto [r, covered] = renderPart(slivers, model, Interpolation::Screen);
         EXPECT_GT(covered, 1000u) << "not a valuable test: the slivers cover little";
         EXPECT_EQ(differingPixels(r.image, r.expected), 0u) << "pixels that differ from the reference passes";
+        EXPECT_EQ(fast.stats().fusedBinnedTiles, model == Shading::Gouraud) << "not a valuable test: no fused bins";
     }
-    expectNoValidationMessages({&reference, &fast, &batched});
+    expectNoValidationMessages({&reference, &fast, &batched, &keys});
 }
 
 // The world point of the plane z = 0 that the scene's camera puts at window
