@@ -385,9 +385,10 @@ private:
     // all binned (bins_fused.comp), too, in a frame whose raster pass shades
     // lone tiles (fusesShading): for constant and flat shading, whose colour
     // is one read per record, and Gouraud from its planes. Measured on
-    // lavapipe (1K triangles, three alternated runs, frame medians): constant at 3840x2160 59.6-70.8 ->
-    // 52.2-58.1 ms, at 1920x1080 19.6-26.2 -> 16.6-19.3; flat 60.3-65.7 ->
-    // 51.0-53.7 and 18.4-25.4 -> 17.0-19.7. Gouraud and Phong shading there,
+    // lavapipe (1K triangles, three alternated runs, frame medians):
+    // constant at 3840x2160 59.6-70.8 -> 52.2-58.1 ms, at 1920x1080
+    // 19.6-26.2 -> 16.6-19.3; flat 60.3-65.7 -> 51.0-53.7 and 18.4-25.4 ->
+    // 17.0-19.7. Gouraud and Phong shading there,
     // from each pixel's winning triangle once the keys were final, cost
     // more than in the shade pass (raster + shade passes, Gouraud at
     // 3840x2160 51-59 -> 58-68, Phong 99-113 -> 142-157): an invocation takes

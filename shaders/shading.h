@@ -219,9 +219,10 @@ bool planesHoldFor(vec4 plane2) {
     return plane2.w != 0.0;
 }
 
-// Gouraud's intensity at a pixel centre from the triangle's first four
-// planes, as planePixelValue gives it (.a): for the fused binned pass,
-// which reads the planes record by record (bins_pass.h).
+// The first value (Gouraud's intensity, Phong's normal) at a pixel centre
+// from the triangle's first four planes: planePixelValue's .a, and the
+// fused binned pass's Gouraud, which reads the planes record by record
+// (bins_pass.h).
 vec3 planeIntensity(vec4 plane0, vec4 plane1, vec4 plane2, vec4 plane3, ivec2 pixel) {
     vec2 q = vec2(pixel) + 0.5 - plane0.xy;
     vec3 a = planeValue(plane1.xyz, plane2.xyz, plane3.xyz, q);
@@ -236,13 +237,12 @@ vec3 planeIntensity(vec4 plane0, vec4 plane1, vec4 plane2, vec4 plane3, ivec2 pi
 Varying planePixelValue(TriangleData d, ivec2 pixel, out bool homogeneous) {
     vec2 q = vec2(pixel) + 0.5 - d.plane0.xy;
     Varying r;
-    r.a = planeValue(d.plane1.xyz, d.plane2.xyz, d.plane3.xyz, q);
+    r.a = planeIntensity(d.plane0, d.plane1, d.plane2, d.plane3, pixel); // divided by w in perspective mode
     r.b = vec3(0.0);
     if (frameMayUse(kShadingPhong)) r.b = planeValue(d.plane4.xyz, d.plane5.xyz, d.plane6.xyz, q);
     r.w = 1.0;
     if (perspectiveMode()) {
         r.w = planeValue(d.plane0.z, d.plane0.w, d.plane1.w, q);
-        r.a /= r.w;
         r.b /= r.w;
     }
     homogeneous = !planesHoldFor(d.plane2);
