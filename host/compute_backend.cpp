@@ -455,9 +455,10 @@ private:
     // (raster.comp's constant 14; 13 is lights.h's, unused).
     void ensureBinPrograms() {
         if (binTiles_[1].pipeline) return;
-        auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x) {
+        auto makeBins = [&](vk::Program& p, std::uint32_t pass, std::uint32_t texels, std::uint32_t x,
+                            std::uint32_t y = 1) {
             const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, texels, pass};
-            vk::createComputeProgram(p, ctx_, layout_, kSpv_bins_comp, x, 1, spec);
+            vk::createComputeProgram(p, ctx_, layout_, kSpv_bins_comp, x, y, spec);
         };
         if (!rasterBinned_.pipeline) {
             const std::uint32_t spec[] = {kFrameModelAny, 0, 1, kLightingAll, 0, 0, kEveryTriangle, 0, 0, 0, 1, 0, 1};
@@ -465,8 +466,8 @@ private:
         }
         if (!binScan_.pipeline) makeBins(binScan_, 0, 0, 256);
         if (!binScatter_.pipeline) makeBins(binScatter_, 1, 0, kGroupSize1D);
-        if (!binTiles_[0].pipeline) makeBins(binTiles_[0], 2, 0, kTileSize);
-        makeBins(binTiles_[1], 2, 1, kTileSize);
+        if (!binTiles_[0].pipeline) makeBins(binTiles_[0], 2, 0, kTileSize, kBinnedTilesPerGroup);
+        makeBins(binTiles_[1], 2, 1, kTileSize, kBinnedTilesPerGroup);
     }
 
     // Created on first use (each specialization is a pipeline compile), kept.
@@ -575,7 +576,7 @@ private:
         const std::uint32_t binsFusedSpec[] = {model, 0, storage, lighting,   0, 0, kEveryTriangle, 0,
                                                n,     t, 2,       positional, 0, 1, interpolation, planes};
         if (shadesBinnedTiles(model, wireframe, transparency) && !p.binTilesFused.pipeline)
-            create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, 1, binsFusedSpec);
+            create(p.binTilesFused, ctx_, layout_, kSpv_bins_fused_comp, kTileSize, kBinnedTilesPerGroup, binsFusedSpec);
         std::array<std::uint32_t, std::size(binsFusedSpec)> scatterSpec;
         std::copy(std::begin(binsFusedSpec), std::end(binsFusedSpec), scatterSpec.begin());
         scatterSpec[10] = 1; // bins.comp's kBinScatter

@@ -23,10 +23,10 @@
 //   tiles' flags for the shade pass;
 // - kBinScatter, one invocation per work item: the triangle's setup (raster.h,
 //   the same as the raster pass's) into a record at its tile's cursor;
-// - kBinTiles, a workgroup of 16 invocations per listed tile: the depth test
-//   of the row's pixels against every record of the tile, with the raster
-//   pass's edge functions (the same integers) and depth plane (the same
-//   expression).
+// - kBinTiles, 16 invocations per listed tile (kBinnedTilesPerGroup tiles a
+//   workgroup, one per y): the depth test of the row's pixels against every
+//   record of the tile, with the raster pass's edge functions (the same
+//   integers) and depth plane (the same expression).
 // The raster pass then walks the other items: a tile's only one without
 // atomics, those of tiles with more than kMaxBinnedItems and the clip pass's
 // with them.
@@ -131,13 +131,13 @@ void scan() {
         }
         record += c;
     }
-    if (lane == kScanSize - 1u) { // a workgroup per listed tile, folded into y beyond 65535 across
+    if (lane == kScanSize - 1u) { // a workgroup per kBinnedTilesPerGroup listed tiles, folded into y beyond 65535 across
         uint listed = sTiles[lane];
-        uint x = min(listed, 65535u);
+        uint groups = (listed + kBinnedTilesPerGroup - 1u) / kBinnedTilesPerGroup, x = min(groups, 65535u);
         counters.bins.x = listed;
         counters.bins.y = 0u; // the scatter's list of unbinned items
         counters.bins.z = sRecords[lane];
-        counters.binArgs = uvec4(x, x == 0u ? 1u : (listed + x - 1u) / x, 1u, 0u);
+        counters.binArgs = uvec4(x, x == 0u ? 1u : (groups + x - 1u) / x, 1u, 0u);
     }
 }
 
@@ -202,7 +202,7 @@ uint tileItemsAt(uint word) {
 }
 
 void rasterTile() {
-    uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
+    uint group = (gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x) * kBinnedTilesPerGroup + gl_LocalInvocationID.y;
     if (group >= (kTexelLoads ? texel(countersTexels, kBinsWord).x : counters.bins.x)) return;
     uint listed = tileItemsAt(listWord(group)), t = listed & ~kFreshTile;
     uint first = tileItemsAt(firstWord(t)), last = min(tileItemsAt(cursorWord(t)), push.first);

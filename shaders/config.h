@@ -106,6 +106,16 @@ VKSHADE_CONST(uint, kBinningInPlacePixels, 16u);
 // binned invocation walks 16 pixels per item, and lavapipe 22.3 stops an
 // invocation's loops after about 65K iterations in all.
 VKSHADE_CONST(uint, kMaxBinnedItems, 2048u);
+// Listed tiles one workgroup of the binned raster pass takes (an invocation
+// per row of each, 16 x this many): on lavapipe each workgroup has a fixed
+// cost of its own. Measured with LP_NUM_THREADS=1 (one worker thread, whose
+// times repeat within a few per cent; see the README's benchmark notes),
+// three alternated rounds, binned pass medians, 1 -> 4 tiles: 1K triangles
+// at 512x512 constant 1.85 -> 1.75 ms, Gouraud 2.20 -> 2.08; at 1920x1080
+// 6.81 -> 6.52 and 7.80 -> 7.33; 16K at 1920x1080 12.31 -> 11.69 and
+// 8.37 -> 7.82; at 3840x2160 1K constant 25.9 -> 23.7, 16K Gouraud 41.5 ->
+// 40.1, Phong 20.4 -> 19.5. Eight tiles measured the same as four.
+VKSHADE_CONST(uint, kBinnedTilesPerGroup, 4u);
 // The binned pass shades Gouraud's fresh tiles from the planes (the compute
 // backend's shadesBinnedTiles) in frames with at least this many pixels per
 // triangle: it evaluates every record's planes at each pixel of the row,
