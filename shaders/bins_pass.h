@@ -9,10 +9,11 @@
 // pixels, and where several items meet in a tile they take each depth
 // minimum with an atomic (raster.h): on lavapipe a loop over the lanes, each
 // a compare-and-swap loop, about half of that pass. Here a tile with several
-// items (and at most kMaxBinnedItems) is owned by one workgroup, an
-// invocation per row of it: the invocation keeps its row's 16 nearest keys
-// over the tile's items, in any order (the minimum of the keys does not
-// depend on it), and writes each changed one once. The lanes of a SIMD
+// items (and at most kMaxBinnedItems) is owned by 16 invocations of one
+// workgroup (of kBinnedTilesPerGroup tiles), an invocation per row of it:
+// the invocation keeps its row's 16 nearest keys over the tile's items, in
+// any order (the minimum of the keys does not depend on it), and writes
+// each changed one once. The lanes of a SIMD
 // group are rows of one tile and take the same item at the same time. (A
 // pixel per invocation measured three times slower: on lavapipe an
 // invocation's fixed cost, its texel fetches above all, outweighs a walk.)
@@ -131,7 +132,8 @@ void scan() {
         }
         record += c;
     }
-    if (lane == kScanSize - 1u) { // a workgroup per kBinnedTilesPerGroup listed tiles, folded into y beyond 65535 across
+    // A workgroup per kBinnedTilesPerGroup listed tiles, folded into y beyond 65535 across.
+    if (lane == kScanSize - 1u) {
         uint listed = sTiles[lane];
         uint groups = (listed + kBinnedTilesPerGroup - 1u) / kBinnedTilesPerGroup, x = min(groups, 65535u);
         counters.bins.x = listed;
@@ -202,7 +204,8 @@ uint tileItemsAt(uint word) {
 }
 
 void rasterTile() {
-    uint group = (gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x) * kBinnedTilesPerGroup + gl_LocalInvocationID.y;
+    uint group =
+        (gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x) * kBinnedTilesPerGroup + gl_LocalInvocationID.y;
     if (group >= (kTexelLoads ? texel(countersTexels, kBinsWord).x : counters.bins.x)) return;
     uint listed = tileItemsAt(listWord(group)), t = listed & ~kFreshTile;
     uint first = tileItemsAt(firstWord(t)), last = min(tileItemsAt(cursorWord(t)), push.first);

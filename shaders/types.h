@@ -75,7 +75,8 @@ struct Counters {
     uvec4 homogeneousArgs; // VkDispatchIndirectCommand for that pass
     uvec4 bins;        // this setup range's binning (bins.comp): x, tiles with binned items; y, unbinned items
                        // listed; z, binned items
-    uvec4 binArgs;     // VkDispatchIndirectCommand for the binned raster pass, a workgroup per tile
+    uvec4 binArgs;     // VkDispatchIndirectCommand for the binned raster pass, a workgroup per
+                       // kBinnedTilesPerGroup tiles
     uvec4 clippedArgs; // VkDispatchIndirectCommand for the raster pass over the clip pass's items
 };
 
