@@ -761,9 +761,9 @@ private:
     // Binning of the range's unclipped items (bins.comp): the scan of the
     // tiles' counts, the records and the list of unbinned items, the raster
     // pass's dispatch over that list (args.comp), a workgroup per
-    // kBinnedTilesPerGroup tiles with records (the binned raster pass `tiles`). push: the indirect passes'
-    // (the args pass's); the raster pass after this one gets it with the
-    // record capacity.
+    // kBinnedTilesPerGroup tiles with records (the binned raster pass
+    // `tiles`). push: the indirect passes' (the args pass's); the raster
+    // pass after this one gets it with the record capacity.
     void recordBins(VkCommandBuffer cmd, PassPush push, const vk::Program& scatter, const vk::Program& tiles) {
         push.first = std::uint32_t(recordCapacity_);
         vkCmdPushConstants(cmd, layout_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
