@@ -24,6 +24,7 @@ layout(set = 0, binding = kBindingCounters, std430) buffer CounterBlock { Counte
 layout(set = 0, binding = kBindingColor, std430) buffer Colors { vec4 colorOut[]; };
 layout(set = 0, binding = kBindingClipList, std430) buffer ClipList { uint clipList[]; };
 layout(set = 0, binding = kBindingTileFlags, std430) buffer TileFlags { uint tileFlags[]; };
+// The covered tiles of the band (tiles.comp), each as column | row << 16.
 layout(set = 0, binding = kBindingTileList, std430) buffer TileList { uint tileList[]; };
 layout(set = 0, binding = kBindingFastPhong, std430) buffer FastPhong {
     FastPhongCounts counts;
@@ -115,6 +116,23 @@ uint itemModel(ItemGpu m) {
 // other models' loops present, 6.4 ms without).
 bool frameMayUse(uint model) {
     return kFrameModel == kFrameModelAny || kFrameModel == model;
+}
+
+// (a / n, a % n) for n >= 1, a < 2^31 and a / n < 2^20 (a tile's row, a
+// pixel's row: images are at most 65536 pixels high), without integer
+// division: x86 has no vector integer division, and llvmpipe divides lane by
+// lane (tiles.comp has the cost). The float quotient's relative error is a
+// few 2^-24 (Vulkan's 2.5-ulp division included), so it is within one of
+// a / n, and one step corrects it: the same results as / and %.
+uvec2 quotientRemainder(uint a, uint n) {
+    int q = int(float(int(a)) / float(int(n))), r = int(a) - q * int(n);
+    q += r < 0 ? -1 : r >= int(n) ? 1 : 0;
+    return uvec2(q, int(a) - q * int(n));
+}
+
+// The (column, row) of tile t of the band's row-major tiles (frame.size.z across).
+uvec2 tileColumnRow(uint t) {
+    return quotientRemainder(t, frame.size.z).yx;
 }
 
 // The index in tileItems of the tile at image-aligned tile coordinates `tile`

@@ -79,7 +79,8 @@ const uint kFreshTile = 0x80000000u;
 // Sets the flags of the band's tiles that the image tile of tileItems index
 // t reaches (one, or two where the band starts inside a row of tiles).
 void flagTile(uint t, uint flag) {
-    uint y = (t / frame.size.z + push.bandFirst / kTileSize) * kTileSize, x = t % frame.size.z;
+    uvec2 xy = tileColumnRow(t);
+    uint y = (xy.y + push.bandFirst / kTileSize) * kTileSize, x = xy.x;
     uint top = max(y, push.bandFirst) - push.bandFirst, bottom = min(y + kTileSize, push.bandFirst + push.bandRows);
     for (uint row = top / kTileSize; row * kTileSize + push.bandFirst < bottom; ++row)
         tileFlags[row * frame.size.z + x] = flag;
@@ -132,7 +133,7 @@ void scan() {
             // The top bit: no pass has written a key into the tile yet (read
             // before its flags are set below; a flag this pass sets for a
             // neighbour in the same tile of the band only makes it read).
-            uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
+            uvec2 tile = tileColumnRow(t) + uvec2(0u, push.bandFirst / kTileSize);
             tileItems[listWord(slot++)] = t | (tileFresh(tile) ? kFreshTile : 0u);
             // Its tiles of the band will hold a triangle, most likely: the
             // shade pass takes them (and writes only the pixels with a key).
@@ -244,7 +245,7 @@ void rasterTile() {
     if (kBackSkip)
         for (uint r = backFirst; r < backEnd; ++r)
             backBound = min(backBound, recordAt(kRecordTexels * r + 3u).w);
-    uvec2 tile = uvec2(t % frame.size.z, t / frame.size.z + push.bandFirst / kTileSize);
+    uvec2 tile = tileColumnRow(t) + uvec2(0u, push.bandFirst / kTileSize);
     // This invocation's row of the tile, its pixels in the image and band.
     int y = int(tile.y * kTileSize + gl_LocalInvocationID.x), x0 = int(tile.x * kTileSize);
     bool rowInside = y >= int(push.bandFirst) && y < int(push.bandFirst + push.bandRows);

@@ -53,7 +53,7 @@ void setupOne(uint t) {
     uint count = across * (tile1.y - tile0.y + 1u);
     uint capacity = frame.counts.w;
     for (uint k = 0u; k < count; ++k) {
-        uvec2 tile = tile0 + uvec2(k % across, k / across);
+        uvec2 tile = tile0 + quotientRemainder(k, across).yx;
         ivec2 corner = ivec2(tile * kTileSize);
         if (!rectMayCover(s, ivec4(max(s.bounds.xy, corner), min(s.bounds.zw, corner + int(kTileSize) - 1)))) continue;
         uint slot = atomicAdd(counters.workCount, 1u);

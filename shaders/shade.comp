@@ -57,13 +57,13 @@ void main() {
         if (group >= tileCount()) return;
         uint tile = tileAt(group);
         uvec2 within = kPair ? gl_LocalInvocationID.xy * uvec2(2, 1) : gl_LocalInvocationID.xy;
-        local = uvec2(tile % frame.size.z, tile / frame.size.z) * kTileSize + within;
+        local = uvec2(tile & 0xffffu, tile >> 16) * kTileSize + within;
     }
     if (kShadeMode == kShadeHomogeneous) { // a pixel the covered-tile pass listed
         uint i = linearIndex();
         if (i >= counters.homogeneous.x) return;
         uint listed = homogeneousList[i];
-        local = uvec2(listed % frame.size.x, listed / frame.size.x);
+        local = quotientRemainder(listed, frame.size.x).yx;
     }
     ivec2 pixel = ivec2(local) + ivec2(0, int(push.bandFirst));
     if (pixel.x >= int(frame.size.x) || local.y >= push.bandRows) return;

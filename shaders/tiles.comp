@@ -12,5 +12,10 @@ layout(local_size_x_id = 0) in;
 void main() {
     uint i = linearIndex();
     if (i >= push.count) return;
-    if (tileFlags[i] == kTileCovered) tileList[atomicAdd(counters.tileCount, 1u)] = i;
+    // Its column and row, divided out once here rather than at each of the
+    // shade pass's invocations: there lavapipe divides lane by lane, a tenth
+    // of the pass at 1K triangles, 512x512 (LP_NUM_THREADS=1, Phong's shade
+    // pass 4.73 -> 4.42 ms; 4.47 with quotientRemainder at each invocation).
+    uvec2 tile = tileColumnRow(i);
+    if (tileFlags[i] == kTileCovered) tileList[atomicAdd(counters.tileCount, 1u)] = tile.x | (tile.y << 16);
 }
