@@ -85,6 +85,7 @@ struct PassPush {
     std::uint32_t bandRows = 0;  // and its rows
     std::uint32_t range = 0;     // compute: the setup range (transparency's lists)
     std::uint32_t batch = 0;     // compute setup: triangles per invocation
+    std::uint32_t blockGroups = 0; // compute setup: workgroups a block of its dispatch order (kSetupOrderBlocks)
 };
 
 // The uniform block, draw items and lights of one frame.

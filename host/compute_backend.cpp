@@ -721,7 +721,11 @@ private:
             PassPush push = setupPush;
             const std::uint64_t perGroup = std::uint64_t(kSetupMinGroups) * kGroupSize1D;
             push.batch = std::uint32_t(std::clamp<std::uint64_t>((range.count + perGroup - 1) / perGroup, 1, kSetupBatch));
-            run1D(cmd, *p.setup, push, (std::uint64_t(range.count) + push.batch - 1) / push.batch);
+            // Whole blocks of the setup pass's dispatch order (kSetupOrderBlocks).
+            const std::uint64_t invocations = (std::uint64_t(range.count) + push.batch - 1) / push.batch;
+            const std::uint64_t groups = (invocations + kGroupSize1D - 1) / kGroupSize1D;
+            push.blockGroups = std::uint32_t((groups + kSetupOrderBlocks - 1) / kSetupOrderBlocks);
+            run1D(cmd, *p.setup, push, std::uint64_t(push.blockGroups) * kSetupOrderBlocks * kGroupSize1D);
         }
         passBarrier(cmd);
         vk::timerMark(timer_, cmd, "setup");

@@ -70,6 +70,7 @@ layout(push_constant) uniform Push {
     uint bandRows;  // and its rows (the visibility and colour buffers hold these rows only)
     uint range;     // setup and peel args: the setup range (transparency's per-range lists)
     uint batch;     // setup: triangles per invocation (at most kSetupBatch)
+    uint blockGroups; // setup: workgroups a block of its dispatch order (kSetupOrderBlocks)
 } push;
 
 // Specialization constant 2: kFrameModelAny, or the shading model of every

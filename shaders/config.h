@@ -147,6 +147,21 @@ VKSHADE_CONST(uint, kBinnedGouraudMinPixelsPerTriangle, 256u);
 // (lavapipe runs a workgroup on one thread).
 VKSHADE_CONST(uint, kSetupBatch, 16u);
 VKSHADE_CONST(uint, kSetupMinGroups, 32u);
+// The setup pass's workgroups take the range's triangles in this many blocks,
+// in bit-reversed order (setup.comp): lavapipe hands each of its worker
+// threads a contiguous run of a dispatch's workgroups, and a mesh's pixels are
+// not spread evenly over its triangles (the benchmark's sphere is rings from
+// pole to pole, and the equator's cover most of the pixels). 256K triangles
+// at 3840x2160 take two setup ranges, each half of the sphere: one worker
+// walked most of each range's pixels (the pass took 77-80 ms on one thread,
+// 53-58 on two). In blocks, three alternated rounds on two threads, setup
+// pass medians: there 53.3-58.5 -> 41.1-44.8 ms over the four models (frames
+// 76-105 -> 63-94), 1M triangles at 1920x1080 (two ranges) 37.0-38.2 ->
+// 31.7-32.6; on one thread the same as before, and so is 1M at 3840x2160
+// (eight ranges). A power of two, so that each half, quarter, ... of the
+// dispatch takes every second, fourth, ... block; the dispatch is padded to
+// whole blocks (workgroups beyond the range take nothing).
+VKSHADE_CONST(uint, kSetupOrderBlocks, 16u);
 
 // Shade pass flag: this dispatch also writes the background of uncovered pixels
 // (the first batch's; every batch shades the pixels its own triangles won).

@@ -80,6 +80,18 @@ void main() {
         if (i < peelState.count[push.range]) setupOne(transparentList[push.base + push.first + i]);
         return;
     }
-    uint first = linearIndex() * push.batch;
+    // Each workgroup takes a run of consecutive triangles, the chunk of its
+    // index in a dispatch order of kSetupOrderBlocks blocks of
+    // push.blockGroups workgroups, bit-reversed: so the dispatch's first
+    // half takes the even blocks, its second half the odd ones, and so on
+    // (config.h). A permutation of the padded dispatch's workgroups.
+    uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
+    uint chunk = group;
+    if (group < kSetupOrderBlocks * push.blockGroups) {
+        uvec2 block = quotientRemainder(group, push.blockGroups);
+        chunk = (bitfieldReverse(block.x) >> (32 - findLSB(kSetupOrderBlocks))) * push.blockGroups + block.y;
+    }
+    uint groupSize = push.stride / gl_NumWorkGroups.x; // not gl_WorkGroupSize: see the README's platform notes
+    uint first = (chunk * groupSize + gl_LocalInvocationID.x) * push.batch;
     for (uint k = 0u; k < push.batch && first + k < push.count; ++k) setupOne(push.first + first + k);
 }

@@ -249,6 +249,41 @@ TEST(Sizes, OneTriangleFills4K) {
     EXPECT_GT(rendererFor(Backend::Compute).stats().workItems, 30000u); // spread over many invocations
 }
 
+// A plane of n x m quads (shared corners) over [-3, 3]^2 at z = 0: beyond
+// the view of basicScene's camera at (0, 0, 3) on every side.
+Mesh gridPlane(int n, int m) {
+    MeshPart p;
+    for (int j = 0; j <= m; ++j)
+        for (int i = 0; i <= n; ++i) p.positions.push_back({-3.0f + 6.0f * i / n, -3.0f + 6.0f * j / m, 0.0f});
+    for (int j = 0; j < m; ++j)
+        for (int i = 0; i < n; ++i) {
+            std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n + 1), d = c + 1;
+            p.triangles.push_back({a, b, d});
+            p.triangles.push_back({a, d, c});
+        }
+    return meshOf(p);
+}
+
+// The setup pass's workgroups take their triangles in a bit-reversed block
+// order, over a dispatch padded to whole blocks (setup.comp,
+// kSetupOrderBlocks): every triangle must still be set up exactly once. A
+// plane beyond the view covers every pixel, so a chunk of triangles left out
+// leaves background. 150 x 140 quads: 42,000 triangles, 16 an invocation,
+// 42 workgroups in blocks of 3 (48 dispatched), drawn in place; 33 x 33:
+// 2,178 triangles, 2 an invocation, 18 workgroups in blocks of 2 (32
+// dispatched), binned (141 pixels a triangle).
+TEST(Sizes, EveryTriangleOfTheSetupOrderIsDrawn) {
+    for (auto [n, m, width, height] : {std::tuple{150, 140, 320, 240}, std::tuple{33, 33, 640, 480}}) {
+        Scene scene = basicScene(width, height, {0.0f, 0.0f, 3.0f});
+        addObject(scene, Shading::Constant);
+        Geometry g = buildGeometry(scene, std::vector<Mesh>{gridPlane(n, m)});
+        Image img = renderGpu(scene, g);
+        dumpImage(img, "setup_order_" + std::to_string(n) + "x" + std::to_string(m));
+        EXPECT_EQ(rendererFor(Backend::Compute).stats().setupRanges, 1u);
+        EXPECT_EQ(countNonBackground(img, scene.background), img.pixels.size()) << n << " x " << m << " quads";
+    }
+}
+
 TEST(Sizes, MillionTrianglesIn1080pEveryModel) {
     Scene scene = basicScene(1920, 1080, {0.0f, 0.0f, 4.0f});
     addObject(scene, Shading::Phong);
