@@ -157,10 +157,14 @@ VKSHADE_CONST(uint, kSetupMinGroups, 32u);
 // 53-58 on two). In blocks, three alternated rounds on two threads, setup
 // pass medians: there 53.3-58.5 -> 41.1-44.8 ms over the four models (frames
 // 76-105 -> 63-94), 1M triangles at 1920x1080 (two ranges) 37.0-38.2 ->
-// 31.7-32.6; on one thread the same as before, and so is 1M at 3840x2160
-// (eight ranges). A power of two, so that each half, quarter, ... of the
-// dispatch takes every second, fourth, ... block; the dispatch is padded to
-// whole blocks (workgroups beyond the range take nothing).
+// 31.7-32.6; on one thread the same as before. A power of two, so that each
+// half, quarter, ... of the dispatch takes every second, fourth, ... block.
+// The second half's blocks are moved by half the range, so that the two
+// workers, which run the two halves side by side, walk blocks apart, not
+// neighbours that share rows of the visibility buffer (4M triangles, four
+// alternated rounds: the setup pass at 3840x2160 190 -> 175 ms, at 1920x1080
+// 89.7 -> 86.5). The dispatch is padded to whole blocks (workgroups beyond the
+// range take nothing).
 VKSHADE_CONST(uint, kSetupOrderBlocks, 16u);
 
 // Shade pass flag: this dispatch also writes the background of uncovered pixels

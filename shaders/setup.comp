@@ -82,14 +82,19 @@ void main() {
     }
     // Each workgroup takes a run of consecutive triangles, the chunk of its
     // index in a dispatch order of kSetupOrderBlocks blocks of
-    // push.blockGroups workgroups, bit-reversed: so the dispatch's first
-    // half takes the even blocks, its second half the odd ones, and so on
-    // (config.h). A permutation of the padded dispatch's workgroups.
+    // push.blockGroups workgroups: bit-reversed, so that the dispatch's
+    // first half takes the even blocks, its second half the odd ones, each
+    // quarter every fourth block, and so on; and the second half's blocks
+    // moved by half the range (still the odd ones), so that the two halves,
+    // run side by side, walk blocks apart (config.h). A permutation of the
+    // padded dispatch's workgroups.
     uint group = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
     uint chunk = group;
     if (group < kSetupOrderBlocks * push.blockGroups) {
         uvec2 block = quotientRemainder(group, push.blockGroups);
-        chunk = (bitfieldReverse(block.x) >> (32 - findLSB(kSetupOrderBlocks))) * push.blockGroups + block.y;
+        uint reversed = bitfieldReverse(block.x) >> (32 - findLSB(kSetupOrderBlocks));
+        uint shifted = (reversed + (block.x & (kSetupOrderBlocks / 2u))) % kSetupOrderBlocks;
+        chunk = shifted * push.blockGroups + block.y;
     }
     uint groupSize = push.stride / gl_NumWorkGroups.x; // not gl_WorkGroupSize: see the README's platform notes
     uint first = (chunk * groupSize + gl_LocalInvocationID.x) * push.batch;

@@ -1,6 +1,7 @@
 // The compute pipeline against the CPU reference (the spec's agreement rule),
 // and properties that fail a wrong shading model.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <set>
 #include <tuple>
@@ -249,12 +250,15 @@ TEST(Sizes, OneTriangleFills4K) {
     EXPECT_GT(rendererFor(Backend::Compute).stats().workItems, 30000u); // spread over many invocations
 }
 
-// A plane of n x m quads (shared corners) over [-3, 3]^2 at z = 0: beyond
-// the view of basicScene's camera at (0, 0, 3) on every side.
-Mesh gridPlane(int n, int m) {
+// A plane of n x m quads (shared corners) at z = 0 that just overfills the
+// view of basicScene's camera at (0, 0, 3) (fov_y 45 degrees) at the aspect
+// ratio `aspect`: 1 % beyond each edge, so that every row and column of
+// quads shows in the image.
+Mesh gridPlane(int n, int m, float aspect) {
+    const float h = 1.01f * 3.0f * std::tan(glm::radians(22.5f)), w = h * aspect;
     MeshPart p;
     for (int j = 0; j <= m; ++j)
-        for (int i = 0; i <= n; ++i) p.positions.push_back({-3.0f + 6.0f * i / n, -3.0f + 6.0f * j / m, 0.0f});
+        for (int i = 0; i <= n; ++i) p.positions.push_back({-w + 2.0f * w * i / n, -h + 2.0f * h * j / m, 0.0f});
     for (int j = 0; j < m; ++j)
         for (int i = 0; i < n; ++i) {
             std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n + 1), d = c + 1;
@@ -266,17 +270,18 @@ Mesh gridPlane(int n, int m) {
 
 // The setup pass's workgroups take their triangles in a bit-reversed block
 // order, over a dispatch padded to whole blocks (setup.comp,
-// kSetupOrderBlocks): every triangle must still be set up exactly once. A
-// plane beyond the view covers every pixel, so a chunk of triangles left out
-// leaves background. 150 x 140 quads: 42,000 triangles, 16 an invocation,
-// 42 workgroups in blocks of 3 (48 dispatched), drawn in place; 33 x 33:
-// 2,178 triangles, 2 an invocation, 18 workgroups in blocks of 2 (32
-// dispatched), binned (141 pixels a triangle).
+// kSetupOrderBlocks): every triangle must still be set up. A plane that
+// fills the view covers every pixel, and each workgroup's run of triangles
+// is a few rows of quads across the whole image, so a run left out leaves
+// background. 150 x 140 quads: 42,000 triangles, 16 an invocation, 42
+// workgroups in blocks of 3 (48 dispatched), drawn in place; 33 x 33: 2,178
+// triangles, 2 an invocation, 18 workgroups in blocks of 2 (32 dispatched),
+// binned (141 pixels a triangle).
 TEST(Sizes, EveryTriangleOfTheSetupOrderIsDrawn) {
     for (auto [n, m, width, height] : {std::tuple{150, 140, 320, 240}, std::tuple{33, 33, 640, 480}}) {
         Scene scene = basicScene(width, height, {0.0f, 0.0f, 3.0f});
         addObject(scene, Shading::Constant);
-        Geometry g = buildGeometry(scene, std::vector<Mesh>{gridPlane(n, m)});
+        Geometry g = buildGeometry(scene, std::vector<Mesh>{gridPlane(n, m, float(width) / float(height))});
         Image img = renderGpu(scene, g);
         dumpImage(img, "setup_order_" + std::to_string(n) + "x" + std::to_string(m));
         EXPECT_EQ(rendererFor(Backend::Compute).stats().setupRanges, 1u);
