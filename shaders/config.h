@@ -157,7 +157,7 @@ VKSHADE_CONST(uint, kSetupMinGroups, 32u);
 // 53-58 on two). In blocks, three alternated rounds on two threads, setup
 // pass medians: there 53.3-58.5 -> 41.1-44.8 ms over the four models (frames
 // 76-105 -> 63-94), 1M triangles at 1920x1080 (two ranges) 37.0-38.2 ->
-// 31.7-32.6; on one thread the same as before. A power of two, so that each
+// 31.7-32.6; on one thread the same as before (README). A power of two, so that each
 // half, quarter, ... of the dispatch takes every second, fourth, ... block.
 // The second half's blocks are moved by half the range, so that the two
 // workers, which run the two halves side by side, walk blocks apart, not
