@@ -294,11 +294,12 @@ std::uint64_t binaryListLength(const unsigned char* p, int type, bool bigEndian)
 // PLY: each ASCII element instance is one line (assimp reads line by line);
 // a binary instance takes its properties' bytes. A list may not declare more
 // values than its line has bytes (ASCII) or than the file has left (binary).
-void checkPly(std::string_view text, const std::string& name) {
+// The header starts at `first` (assimpFirstLine).
+void checkPly(std::string_view text, std::size_t first, const std::string& name) {
     const std::uint64_t fileSize = text.size();
     std::vector<PlyElement> elements;
     std::string format;
-    std::size_t pos = 0;
+    std::size_t pos = first;
     bool ended = false;
     while (pos < text.size() && !ended) {
         std::size_t eol = text.find('\n', pos);
@@ -525,6 +526,18 @@ void checkGltf(std::string_view text, const std::string& name) {
     if (doc.is_object()) checkGltfNodes(doc, name);
 }
 
+// Where the first line starts as assimp's line reader (IOStreamBuffer::
+// getNextLine) takes it, which is where its PLY importer reads the magic and
+// then the header: a line end at the very start (\r, \n, \0 or \f) is
+// skipped up to and including the next \n. nullopt: the file starts with a
+// line end and has no \n, where that skip runs off the reader's buffer.
+std::optional<std::size_t> assimpFirstLine(std::string_view text) {
+    if (text.empty() || !(text[0] == '\r' || text[0] == '\n' || text[0] == '\0' || text[0] == '\f')) return 0;
+    const std::size_t newline = text.find('\n');
+    if (newline == text.npos) return std::nullopt;
+    return newline + 1;
+}
+
 // Which checks apply. assimp picks the importer by extension only when one
 // importer alone claims it (.obj, .off, .ply, .stl); otherwise (.gltf is
 // claimed by two, an unknown extension by none) it asks every importer
@@ -557,13 +570,26 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
                          (ext == ".gltf" ? "a .gltf file is a JSON object" : "a .glb file starts with \"glTF\"") + ")");
 
     const bool byExtension = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
-    const bool plyMagic = lowercase(head.substr(0, 3)) == "ply"; // assimp's check ignores case
+    // The PLY magic where assimp reads it: after a leading line end ("\0\0\0\n"
+    // then a header without end_header sent its reader into its endless
+    // loop, found by fuzz_mesh); the header checks start there too.
+    std::optional<std::size_t> plyStart = assimpFirstLine(head);
+    std::string lead; // the whole file, where the skip reaches past the head
+    if (head.size() < size && (!plyStart || *plyStart + 3 > head.size())) {
+        lead = whole();
+        plyStart = assimpFirstLine(lead);
+    }
+    const std::string_view magicAt = lead.empty() ? std::string_view(head) : std::string_view(lead);
+    const bool plyClaim = byExtension ? ext == ".ply" : lowercase(head.substr(0, 200)).find("ply") != std::string::npos;
+    if (!plyStart && plyClaim) throw InputError(name + ": starts with a line end and has no newline (not PLY)");
+    const bool plyMagic = // assimp's check ignores case
+        plyStart && lowercase(std::string(magicAt.substr(std::min(*plyStart, magicAt.size()), 3))) == "ply";
     const bool ply = byExtension ? ext == ".ply" : plyMagic;
     const bool off = byExtension ? ext == ".off"
                                  : lowercase(head.substr(0, 200)).find("off") != std::string::npos;
     if (!ply && !off && (ext == ".gltf" || ext == ".glb" || start.starts_with("{") || head.starts_with("glTF")))
         checkGltf(whole(), name);
-    if (ply && plyMagic) checkPly(whole(), name);
+    if (ply && plyMagic) checkPly(lead.empty() ? whole() : lead, *plyStart, name);
     if (off) checkOff(whole(), name);
 }
 

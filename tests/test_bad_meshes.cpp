@@ -185,6 +185,11 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"no_end_header.ply", "no end_header line"}, BadMesh{"end_header_at_eof.ply", "no end_header line"},
         BadMesh{"end_header_junk.ply", "end_header line is not exactly \"end_header\""},
         BadMesh{"magic_case.ply", "declares 4000000000 vertex"},
+        // assimp reads the magic after a line end at the start: the checks do too.
+        BadMesh{"magic_after_blank_line.ply", "declares 4000000000 vertex"},
+        BadMesh{"magic_after_nuls.ply", "no end_header line"}, // found by fuzz_mesh: it looped forever
+        BadMesh{"magic_after_crlf.ply", nullptr, 0},
+        BadMesh{"line_end_no_newline.ply", "starts with a line end and has no newline"},
         BadMesh{"two_face_elements.ply", "declares element 'face' twice"}, // assimp wrote past its arrays
         BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "is not glTF"},
         // Indices out of range. assimp's OFF reader clamps them to the last vertex.

@@ -93,6 +93,12 @@ write("end_header_at_eof.ply", ply_head(3, 1)[:-1])
 write("end_header_junk.ply", ply_head(3, 1, "binary_little_endian").replace(b"end_header\n", b"end_header\x0b") +
       struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<B3i", 3, 0, 1, 2))
 write("magic_case.ply", "pLy" + ply_head(4000000000, 1)[3:] + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")  # assimp ignores the case
+# assimp's line reader skips a line end at the very start (\r, \n, \0 or \f, up to
+# the first \n) before it reads the magic: these are PLY files to it.
+write("magic_after_blank_line.ply", "\n" + ply_head(4000000000, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("magic_after_crlf.ply", "\r\n" + ply_head(3, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")  # loads
+write("line_end_no_newline.ply", "\0ply format ascii 1.0 element vertex 3")
+write("magic_after_nuls.ply", "\0\0\0\n" + ply_head(3, 1).replace("end_header\n", "") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 write("two_face_elements.ply", ply_head(4, 1).replace("end_header\n", "") + "element face 3\nproperty list uchar int vertex_indices\n"
       "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 3 2\n3 0 1 2\n3 1 3 2\n3 0 2 3\n")
 write("two_formats.ply", ply_head(3, 1).replace("format ascii 1.0\n", "format ascii 1.0\nformat binary_little_endian 1.0\n")
