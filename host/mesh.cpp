@@ -301,16 +301,28 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
     std::string format;
     std::size_t pos = first;
     bool ended = false;
+    bool inProperties = false; // the line before was an element's or one of its properties
     while (pos < text.size() && !ended) {
         std::size_t eol = text.find('\n', pos);
         if (eol == text.npos) eol = text.size();
         const std::string_view line = text.substr(pos, eol - pos);
         const std::vector<std::string_view> w = words(line);
         pos = std::min(eol + 1, text.size());
+        // assimp ends a line at \r, \0 or \f as well as \n, and splits words
+        // at spaces and tabs only: a header line with another control
+        // character is read differently by these checks and by assimp.
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const unsigned char c = static_cast<unsigned char>(line[i]);
+            if ((c < 0x20 || c == 0x7f) && c != '\t' && !(c == '\r' && i + 1 == line.size()))
+                throw InputError(name + ": PLY header holds a control character (byte " + std::to_string(c) + ")");
+        }
+        const bool wasInProperties = inProperties;
+        inProperties = false;
         if (w.empty()) continue;
-        const std::string keyword = lowercase(std::string(w[0])); // "pLy" passes assimp's magic check
-        if (keyword == "ply" || keyword == "comment" || keyword == "obj_info") continue;
-        if (keyword == "end_header") {
+        // assimp matches the keywords exactly, case and all (only the magic
+        // ignores case), and ignores lines it does not know.
+        const std::string_view keyword = w[0];
+        if (lowercase(std::string(keyword)) == "end_header") {
             // Exactly "end_header" and a newline: assimp never reads a last line
             // without its newline, and bytes after the word (a vertical tab and
             // data) send its binary reader off the end of its buffer.
@@ -320,15 +332,31 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
         } else if (keyword == "format" && w.size() >= 2) {
             if (!format.empty()) throw InputError(name + ": PLY header has more than one format line");
             format = std::string(w[1]);
-        } else if (keyword == "element" && w.size() >= 3) {
+        } else if (keyword == "element" && w.size() >= 2) {
             // assimp 5.2 sizes its arrays by the first "vertex" (or "face")
             // element and fills them from all: a second one writes past them.
             for (const PlyElement& e : elements)
                 if (e.name == w[1])
                     throw InputError(name + ": PLY header declares element '" + oneLine(e.name) + "' twice");
+            // assimp reads the count after the names it knows; after any other
+            // name it reads the name's own leading digits (none: 0), and after
+            // TextureFile nothing (found by fuzz_mesh: "element 8888...x 3" had
+            // it make billions of instances).
+            const std::string_view n = w[1];
+            const bool known = n == "vertex" || n == "face" || n == "tristrips" || n == "edge" || n == "material";
             std::size_t at = 0;
-            elements.push_back({std::string(w[1]), parseCount(w[2], at).value_or(0), {}});
+            const std::uint64_t count = n == "TextureFile" ? 0
+                                        : known            ? (w.size() >= 3 ? parseCount(w[2], at).value_or(0) : 0)
+                                                           : parseCount(n, at).value_or(0);
+            elements.push_back({std::string(n), count, {}});
+            inProperties = true;
+        } else if (keyword == "property" && !wasInProperties && !elements.empty()) {
+            // assimp takes an element's properties from the lines right after
+            // it, and whether a comment between them ends the list depends on
+            // its version.
+            throw InputError(name + ": PLY header: a property line not right after its element or its properties");
         } else if (keyword == "property" && w.size() >= 2 && !elements.empty()) {
+            inProperties = true;
             // assimp 5.2 carries on past a type it does not know and can then
             // crash freeing its half-built scene (found by fuzz_mesh): refuse it.
             PlyProperty p;

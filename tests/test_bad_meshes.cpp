@@ -183,12 +183,15 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"empty_face.ply", nullptr, 1}, BadMesh{"empty_face_binary.ply", "no triangles"},
         // PLY headers that made assimp loop forever.
         BadMesh{"no_end_header.ply", "no end_header line"}, BadMesh{"end_header_at_eof.ply", "no end_header line"},
-        BadMesh{"end_header_junk.ply", "end_header line is not exactly \"end_header\""},
+        BadMesh{"end_header_junk.ply", "control character (byte 11)"}, // "end_header\v" then data
         BadMesh{"magic_case.ply", "declares 4000000000 vertex"},
         // assimp reads the magic after a line end at the start: the checks do too.
         BadMesh{"magic_after_blank_line.ply", "declares 4000000000 vertex"},
         BadMesh{"magic_after_nuls.ply", "no end_header line"}, // found by fuzz_mesh: it looped forever
         BadMesh{"magic_after_crlf.ply", nullptr, 0},
+        BadMesh{"element_name_digits.ply", "and 3000000000 3000000000junk elements"},
+        BadMesh{"property_after_comment.ply", "a property line not right after its element"},
+        BadMesh{"end_header_words.ply", "end_header line is not exactly \"end_header\""},
         BadMesh{"line_end_no_newline.ply", "starts with a line end and has no newline"},
         BadMesh{"two_face_elements.ply", "declares element 'face' twice"}, // assimp wrote past its arrays
         BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "is not glTF"},
@@ -205,7 +208,7 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"lines.off", "no triangles"}, BadMesh{"points_lines.ply", "no triangles"},
         BadMesh{"vertices_only.obj", "no faces"},
         // Garbage.
-        BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage_header.ply", "no end_header line"},
+        BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage_header.ply", "control character"},
         BadMesh{"garbage.obj", "not text"}, BadMesh{"garbage.stl", "STL"},
         BadMesh{"garbage.gltf", "is not glTF"}, BadMesh{"opengex_named.gltf", "is not glTF"},
         // glTF node graphs and buffers.

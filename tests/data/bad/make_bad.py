@@ -96,6 +96,14 @@ write("magic_case.ply", "pLy" + ply_head(4000000000, 1)[3:] + "0 0 0\n1 0 0\n0 1
 # assimp's line reader skips a line end at the very start (\r, \n, \0 or \f, up to
 # the first \n) before it reads the magic: these are PLY files to it.
 write("magic_after_blank_line.ply", "\n" + ply_head(4000000000, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+# assimp reads an unknown element's count from its name's leading digits
+# (found by fuzz_mesh: billions of instances), and takes an element's
+# properties from the lines right after it.
+write("element_name_digits.ply", ply_head(3, 1).replace("end_header\n", "element 3000000000junk 1\nproperty float q\nend_header\n")
+      + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n1\n")
+write("property_after_comment.ply", ply_head(3, 1).replace("element face 1\n", "element face 1\ncomment list below\n")
+      + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("end_header_words.ply", ply_head(3, 1).replace("end_header\n", "end_header here\n") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
 write("magic_after_crlf.ply", "\r\n" + ply_head(3, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")  # loads
 write("line_end_no_newline.ply", "\0ply format ascii 1.0 element vertex 3")
 write("magic_after_nuls.ply", "\0\0\0\n" + ply_head(3, 1).replace("end_header\n", "") + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
