@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <cmath>
 
@@ -587,6 +588,44 @@ TEST(SceneFile, LightingDemoScenesParse) {
     for (const Scene* s : {&spot, &blinn, &fast, &glass, &sides})
         for (const SceneObject& o : s->objects)
             EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
+}
+
+// docs/scene-format.md's complete example is a scene that loads (next to
+// the meshes in scenes/, as the page says), and it holds "every key" as it
+// claims: each key of the page's key tables (a row of a table whose first
+// column is "key") is in it.
+TEST(SceneFile, DocumentedExampleHoldsEveryKey) {
+    std::ifstream in(sourceDir() / "docs" / "scene-format.md");
+    ASSERT_TRUE(in) << "docs/scene-format.md";
+    std::string line, example;
+    std::vector<std::string> keys;
+    bool keyTable = false, fenced = false, sawExample = false;
+    while (std::getline(in, line)) {
+        if (!sawExample && line == "```json") {
+            fenced = sawExample = true;
+            continue;
+        }
+        if (fenced) {
+            if (line == "```") fenced = false;
+            else example += line + "\n";
+            continue;
+        }
+        if (line.rfind("| key |", 0) == 0) keyTable = true;
+        else if (line.rfind("|", 0) != 0) keyTable = false;
+        else if (keyTable && line.rfind("| `", 0) == 0) {
+            const std::size_t end = line.find('`', 3);
+            keys.push_back(line.substr(3, end - 3));
+        }
+    }
+    ASSERT_FALSE(example.empty()) << "no json example";
+    EXPECT_GE(keys.size(), 40u); // the page's tables, found
+    for (const std::string& k : keys)
+        EXPECT_NE(example.find('"' + k + '"'), std::string::npos) << "the example lacks \"" << k << '"';
+    Scene s = parseScene(example, sourceDir() / "scenes" / "example.json");
+    EXPECT_EQ(s.objects.size(), 3u);
+    EXPECT_EQ(s.lights.size(), 3u);
+    for (const SceneObject& o : s.objects)
+        EXPECT_TRUE(std::filesystem::exists(o.mesh)) << o.mesh;
 }
 
 // Issue 13: "transparency" in a material, kt in [0, 1].
