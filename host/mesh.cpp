@@ -545,10 +545,16 @@ void checkGltf(std::string_view text, const std::string& name) {
     std::string_view json = text;
     if (text.substr(0, 4) == "glTF") { // GLB: 12-byte header, then the JSON chunk
         if (text.size() < 20) return;
+        // The JSON's length, after the header (version 2: the first chunk's;
+        // version 1: the scene's, then a format word, 0 for JSON). assimp's
+        // glTF readers of both versions allocate and zero it before reading
+        // (0xffffff00: 4.3 GB and 20 s for a file of 700 bytes).
         std::uint32_t length = 0;
         std::memcpy(&length, text.data() + 12, 4);
+        if (length > text.size() - 20)
+            throw InputError(fileTooSmall(name, "a JSON chunk of " + std::to_string(length) + " bytes", text.size()));
         if (text.substr(16, 4) != "JSON") return;
-        json = text.substr(20, std::min<std::size_t>(length, text.size() - 20));
+        json = text.substr(20, length);
     }
     const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
     if (doc.is_object()) checkGltfNodes(doc, name);
@@ -615,7 +621,10 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
     const bool ply = byExtension ? ext == ".ply" : plyMagic;
     const bool off = byExtension ? ext == ".off"
                                  : lowercase(head.substr(0, 200)).find("off") != std::string::npos;
-    if (!ply && !off && (ext == ".gltf" || ext == ".glb" || start.starts_with("{") || head.starts_with("glTF")))
+    // A glTF file's "byteOffset" holds "off": that says nothing against
+    // glTF (a .gltf listing its buffer views first escaped the node checks
+    // and took 15 GB).
+    if (ext == ".gltf" || ext == ".glb" || (!ply && (start.starts_with("{") || head.starts_with("glTF"))))
         checkGltf(whole(), name);
     if (ply && plyMagic) checkPly(lead.empty() ? whole() : lead, *plyStart, name);
     if (off) checkOff(whole(), name);

@@ -216,6 +216,18 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"gltf_shared.gltf", "expands to more than 1048576 nodes"},
         BadMesh{"gltf_cycle.gltf", "recursive"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
         BadMesh{"gltf_dev_zero.gltf", "/dev/zero"},
+        // The same node graphs with the buffer views first: "byteOffset" (it
+        // holds "off") within the first 200 bytes let them past the node checks.
+        BadMesh{"gltf_deep_views_first.gltf", "deeper than 1024 levels"},
+        BadMesh{"gltf_shared_views_first.gltf", "expands to more than 1048576 nodes"},
+        // Binary glTF.
+        BadMesh{"empty.glb", "is not glTF"}, BadMesh{"garbage.glb", "declares a JSON chunk of"},
+        BadMesh{"garbage_json.glb", "No suitable reader"},
+        BadMesh{"truncated.glb", "declares a JSON chunk of 616 bytes, more than its 400 bytes hold"},
+        BadMesh{"glb_huge_json.glb", "declares a JSON chunk of 4294967040 bytes, more than its 716 bytes hold"},
+        BadMesh{"glb_v1_huge_scene.glb", "declares a JSON chunk of 4294967040 bytes"},
+        BadMesh{"glb_huge_bin.glb", "exceeds size of actual data"},
+        BadMesh{"glb_huge_view.glb", "out of range"},
     };
     return cases;
 }

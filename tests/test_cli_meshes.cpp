@@ -102,7 +102,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadMesh{"points.obj", "no triangles"}, BadMesh{"lines.off", "no triangles"},
                       BadMesh{"garbage.ply", "magic number"}, BadMesh{"garbage.obj", "not text"},
                       BadMesh{"gltf_shared.gltf", "expands to more than"},
-                      BadMesh{"gltf_deep.gltf", "deeper than"}),
+                      BadMesh{"gltf_deep.gltf", "deeper than"},
+                      BadMesh{"glb_huge_json.glb", "declares a JSON chunk of 4294967040 bytes"}),
     [](const auto& info) { return safeName(info.param.file); });
 
 // Meshes whose faces with NaN or infinite coordinates are dropped render, and

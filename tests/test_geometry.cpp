@@ -425,6 +425,16 @@ TEST(LoadMesh, GltfNodeTransformAndMaterial) {
     expectNear(p.material->ks, defaults.ks);
 }
 
+// tetra.gltf as binary glTF (tests/data/make_glb.py): the same mesh, node and material.
+TEST(LoadMesh, GlbNodeTransformAndMaterial) {
+    Mesh m = loadMesh(data("tetra.glb"));
+    ASSERT_EQ(m.parts.size(), 1u);
+    const MeshPart& p = m.parts[0];
+    expectTetrahedron(p, {1, 2, 3});
+    ASSERT_TRUE(p.material);
+    expectNear(p.material->kd, {0.25f, 0.5f, 0.75f});
+}
+
 TEST(LoadMesh, GltfNodeHierarchy) {
     // parent (translate 1, 2, 3) -> child (scale 2, 1, 1) -> mesh 0, which a
     // later node (translate 100, 0, 0) uses again: the first node counts.

@@ -1,6 +1,7 @@
 // libFuzzer target: the mesh loader (assimp and vkshade's checks after it),
 // then world geometry and averaged normals of what it returns. The first byte
-// picks the file's extension (and the scene's normals mode); the rest is the
+// picks the file's extension (0xf0 and above: .glb, so that the corpus's
+// earlier inputs keep theirs) and the scene's normals mode; the rest is the
 // file. An InputError is the expected answer to bad input; a crash, a
 // sanitizer report, any other exception or a non-finite position is a finding.
 #include <cmath>
@@ -56,7 +57,7 @@ void check(bool ok, const char* what) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return 0;
     const InputFolder folder;
-    const fs::path file = folder.dir / (std::string("input") + kExtensions[data[0] % 5]);
+    const fs::path file = folder.dir / (std::string("input") + (data[0] >= 0xf0 ? ".glb" : kExtensions[data[0] % 5]));
     {
         std::ofstream out(file, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));

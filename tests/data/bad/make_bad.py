@@ -12,6 +12,7 @@ import json
 import os
 import random
 import struct
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 
@@ -159,3 +160,35 @@ write("gltf_dev_zero.gltf", json.dumps({
     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                    "min": [0, 0, 0], "max": [1, 1, 0]}]}))
+
+# A glTF's "byteOffset" holds "off": with the buffer views first, within the
+# 200 bytes where assimp looks for OFF's keyword, these escaped the node
+# checks (the shared one took 15 GB).
+for name in ("gltf_deep", "gltf_shared"):
+    with open(os.path.join(here, name + ".gltf")) as f:
+        doc = json.load(f)
+    write(name + "_views_first.gltf", json.dumps({"bufferViews": doc.pop("bufferViews"), **doc}))
+
+# Binary glTF (.glb), made from tests/data/tetra.gltf as tests/data/make_glb.py
+# makes tetra.glb.
+sys.path.insert(0, os.path.dirname(here))
+from make_glb import glb, tetra  # noqa: E402
+
+doc, data = tetra()
+good = glb(doc, data)
+write("empty.glb", b"")
+glb_rng = random.Random(4242)
+write("garbage.glb", b"glTF" + bytes(glb_rng.randrange(256) for _ in range(4092)))
+noise = bytes(glb_rng.randrange(256) for _ in range(1024))
+write("garbage_json.glb", b"glTF" + struct.pack("<III", 2, 20 + len(noise), len(noise)) + b"JSON" + noise)
+write("truncated.glb", good[:400])
+# Declared lengths beyond the file: the JSON chunk's (assimp allocated and
+# zeroed 4 GB for it), version 1's scene, the BIN chunk's, a buffer's.
+write("glb_huge_json.glb", good[:12] + struct.pack("<I", 0xFFFFFF00) + good[16:])
+v1_json = b'{"asset":{"version":"1.0"}}   '
+write("glb_v1_huge_scene.glb", b"glTF" + struct.pack("<IIII", 1, 20 + len(v1_json), 0xFFFFFF00, 0) + v1_json)
+bin_at = 20 + struct.unpack("<I", good[12:16])[0]
+write("glb_huge_bin.glb", good[:bin_at] + struct.pack("<I", 0xFFFFFF00) + good[bin_at + 4:])
+views = json.loads(json.dumps(doc))
+views["bufferViews"][0]["byteLength"] = 4000000000
+write("glb_huge_view.glb", glb(views, data))
