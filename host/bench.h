@@ -21,6 +21,8 @@
 //   work_items (compute's (triangle, tile) items; 0 for raster), attempts,
 //   batches (geometry batches: 1 unless the mesh exceeds one storage buffer),
 //   setup_ranges (compute's setup -> raster ranges; 0 for raster),
+//   fast_phong_triangles, fast_phong_fallbacks (the frame's phong-fast triangles,
+//   and how many of those fell back to exact Phong; 0 without phong-fast),
 //   ratio_compute_over_raster (median frame_ms of compute over raster at the same
 //   point, in both records of the pair; null unless both backends ran).
 #pragma once
