@@ -2,6 +2,7 @@
 # backends behind one API (renderer.h). Shared, so that its private
 # dependencies (assimp, OpenImageIO, the Vulkan layer, the SPIR-V) stay inside it.
 add_library(vkshade SHARED
+  json.cpp
   scene.cpp
   mesh.cpp
   geometry.cpp

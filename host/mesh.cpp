@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "json.h"
 
 namespace vkshade {
 
@@ -35,7 +36,7 @@ namespace {
 // file is read and validated first, then triangulated (see loadMesh).
 constexpr unsigned kTriangulate = aiProcess_Triangulate;
 
-std::string oneLine(std::string s) {
+std::string plainLine(std::string s) {
     for (char& c : s)
         if (static_cast<unsigned char>(c) < 0x20) c = ' ';
     while (!s.empty() && s.back() == ' ')
@@ -337,7 +338,7 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
             // element and fills them from all: a second one writes past them.
             for (const PlyElement& e : elements)
                 if (e.name == w[1])
-                    throw InputError(name + ": PLY header declares element '" + oneLine(e.name) + "' twice");
+                    throw InputError(name + ": PLY header declares element '" + plainLine(e.name) + "' twice");
             // assimp reads the count after the names it knows; after any other
             // name it reads the name's own leading digits (none: 0), and after
             // TextureFile nothing (found by fuzz_mesh: "element 8888...x 3" had
@@ -369,7 +370,7 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
             }
             if (p.type < 0 || (p.list && p.countType < 0))
                 throw InputError(name + ": PLY header: unknown property type in 'property " +
-                                 oneLine(std::string(w[1])) + " ...'");
+                                 plainLine(std::string(w[1])) + " ...'");
             elements.back().properties.push_back(p);
         }
     }
@@ -378,14 +379,14 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
     std::string declared; // "8 vertex and 6 face elements"
     for (std::size_t i = 0; i < elements.size(); ++i)
         declared += (i == 0 ? "" : i + 1 == elements.size() ? " and " : ", ") +
-                    std::to_string(elements[i].count) + " " + oneLine(elements[i].name);
+                    std::to_string(elements[i].count) + " " + plainLine(elements[i].name);
     declared += elements.size() == 1 && elements[0].count == 1 ? " element" : " elements";
     auto tooSmall = [&] { throw InputError(fileTooSmall(name, declared, fileSize)); };
     for (const PlyElement& e : elements)
         if (e.count > kMaxCount) tooSmall();
     const std::string_view data = text.substr(pos);
     auto listTooLong = [&](const PlyElement& e, std::uint64_t i, std::uint64_t n) {
-        throw InputError(name + ": " + oneLine(e.name) + " " + std::to_string(i) + " declares a list of " +
+        throw InputError(name + ": " + plainLine(e.name) + " " + std::to_string(i) + " declares a list of " +
                          (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
                          " values, more than the file holds");
     };
@@ -468,7 +469,7 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
             for (const PlyProperty& p : e.properties) {
                 const int size = kPlyTypes[p.list ? p.countType : p.type].size;
                 if (data.size() - at < std::uint64_t(size))
-                    throw InputError(name + ": ends inside " + oneLine(e.name) + " " + std::to_string(i) + " of " +
+                    throw InputError(name + ": ends inside " + plainLine(e.name) + " " + std::to_string(i) + " of " +
                                      std::to_string(e.count));
                 if (!p.list) {
                     at += std::uint64_t(size);
@@ -484,22 +485,37 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
     }
 }
 
-// glTF 2.0: the number of nodes assimp makes (a node once per path from a
-// root) and the depth of the hierarchy. Cycles are left to assimp, which
-// reports them.
-void checkGltfNodes(const nlohmann::json& doc, const std::string& name) {
+// The number of nodes assimp makes of a glTF node graph (a node once per path
+// from a root) and the depth of the hierarchy, which its readers recurse
+// through; a cycle, which the 1.0 reader follows until the stack overflows
+// (the 2.0 one reports it), is refused too. glTF 2.0 lists the nodes in an
+// array and names children by index; 1.0 keeps them in an object and names
+// children by key.
+void checkGltfNodes(const Json& doc, const std::string& name) {
     const auto nodes = doc.find("nodes");
-    if (nodes == doc.end() || !nodes->is_array()) return;
+    if (nodes == doc.end() || !(nodes->is_array() || nodes->is_object())) return;
     const std::size_t n = nodes->size();
+    std::unordered_map<std::string, std::size_t> byKey; // 1.0
+    if (nodes->is_object()) {
+        for (const auto& [key, node] : nodes->items())
+            byKey.emplace(key, byKey.size());
+    }
     std::vector<std::vector<std::size_t>> children(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const nlohmann::json& node = (*nodes)[i];
-        if (!node.is_object()) continue;
-        const auto c = node.find("children");
-        if (c == node.end() || !c->is_array()) continue;
-        for (const nlohmann::json& child : *c)
-            if (child.is_number_unsigned() && child.get<std::uint64_t>() < n)
-                children[i].push_back(child.get<std::size_t>());
+    std::vector<std::string> label(n); // for messages: the index, or the 1.0 key
+    std::size_t i = 0;
+    for (const auto& [key, node] : nodes->items()) {
+        label[i] = plainLine(key);
+        const auto c = node.is_object() ? node.find("children") : node.end();
+        if (node.is_object() && c != node.end() && c->is_array())
+            for (const Json& child : *c) {
+                if (nodes->is_array() && child.is_number_unsigned() && child.get<std::uint64_t>() < n)
+                    children[i].push_back(child.get<std::size_t>());
+                if (nodes->is_object() && child.is_string()) {
+                    const auto k = byKey.find(child.get<std::string>());
+                    if (k != byKey.end()) children[i].push_back(k->second);
+                }
+            }
+        ++i;
     }
     // Iterative post-order DFS: expanded(v) = 1 + sum over children; height(v).
     enum : unsigned char { kNew, kOpen, kDone };
@@ -514,7 +530,9 @@ void checkGltfNodes(const nlohmann::json& doc, const std::string& name) {
             auto& [v, next] = stack.back();
             if (next < children[v].size()) {
                 const std::size_t c = children[v][next++];
-                if (state[c] == kOpen) return; // a cycle: assimp refuses it
+                if (state[c] == kOpen)
+                    throw InputError(name + ": its node hierarchy has a cycle (node " + label[c] +
+                                     " is its own descendant)");
                 if (state[c] == kNew) {
                     state[c] = kOpen;
                     stack.push_back({c, 0});
@@ -541,6 +559,13 @@ void checkGltfNodes(const nlohmann::json& doc, const std::string& name) {
     }
 }
 
+// A glTF file's JSON, checked as assimp's readers will read it: rapidjson
+// parses a copy up to its first NUL (text after one is never read) and
+// takes string bytes as they come (invalid UTF-8 included), so the check
+// stops at the NUL and reads every non-ASCII byte as '?' (which changes no
+// structure: such bytes are only ever inside strings, or an error in both).
+// JSON that does not parse, or repeats a key, is refused: the checks and the
+// reader would not see the same document.
 void checkGltf(std::string_view text, const std::string& name) {
     std::string_view json = text;
     if (text.substr(0, 4) == "glTF") { // GLB: 12-byte header, then the JSON chunk
@@ -549,14 +574,19 @@ void checkGltf(std::string_view text, const std::string& name) {
         // version 1: the scene's, then a format word, 0 for JSON). assimp's
         // glTF readers of both versions allocate and zero it before reading
         // (0xffffff00: 4.3 GB and 20 s for a file of 700 bytes).
-        std::uint32_t length = 0;
+        std::uint32_t length = 0, version = 0, format = 0;
+        std::memcpy(&version, text.data() + 4, 4);
         std::memcpy(&length, text.data() + 12, 4);
+        std::memcpy(&format, text.data() + 16, 4);
         if (length > text.size() - 20)
             throw InputError(fileTooSmall(name, "a JSON chunk of " + std::to_string(length) + " bytes", text.size()));
-        if (text.substr(16, 4) != "JSON") return;
+        if (text.substr(16, 4) != "JSON" && !(version == 1 && format == 0)) return;
         json = text.substr(20, length);
     }
-    const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    std::string ascii(json.substr(0, json.find('\0')));
+    for (char& c : ascii)
+        if (static_cast<unsigned char>(c) >= 0x80) c = '?';
+    const Json doc = parseStrictJson(ascii, name);
     if (doc.is_object()) checkGltfNodes(doc, name);
 }
 
@@ -686,7 +716,7 @@ Mesh loadMesh(const std::filesystem::path& file) {
     Assimp::Importer importer;
     checkDeclaredSizes(file, name);
     const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
-    if (!scene) throw InputError(oneLine(name + ": " + importer.GetErrorString()));
+    if (!scene) throw InputError(plainLine(name + ": " + importer.GetErrorString()));
     // assimp 5.2's triangulation asserts, aborting the process, when a mesh's
     // mPrimitiveTypes claims polygons that its faces do not have (as some
     // malformed PLY files make it), or is 0 because every face is empty: the
@@ -705,7 +735,7 @@ Mesh loadMesh(const std::filesystem::path& file) {
         am.mPrimitiveTypes = types;
     }
     scene = importer.ApplyPostProcessing(kTriangulate);
-    if (!scene) throw InputError(oneLine(name + ": " + importer.GetErrorString()));
+    if (!scene) throw InputError(plainLine(name + ": " + importer.GetErrorString()));
 
     const std::vector<glm::dmat4> transforms = meshTransforms(*scene);
     Mesh out;

@@ -214,7 +214,7 @@ const std::vector<BadMesh>& badMeshes() {
         // glTF node graphs and buffers.
         BadMesh{"gltf_deep.gltf", "deeper than 1024 levels"},
         BadMesh{"gltf_shared.gltf", "expands to more than 1048576 nodes"},
-        BadMesh{"gltf_cycle.gltf", "recursive"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
+        BadMesh{"gltf_cycle.gltf", "has a cycle (node 0 is its own descendant)"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
         BadMesh{"gltf_dev_zero.gltf", "/dev/zero"},
         // The same node graphs with the buffer views first: "byteOffset" (it
         // holds "off") within the first 200 bytes let them past the node checks.
@@ -222,12 +222,22 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"gltf_shared_views_first.gltf", "expands to more than 1048576 nodes"},
         // Binary glTF.
         BadMesh{"empty.glb", "is not glTF"}, BadMesh{"garbage.glb", "declares a JSON chunk of"},
-        BadMesh{"garbage_json.glb", "No suitable reader"},
+        BadMesh{"garbage_json.glb", "malformed JSON at line 1, column 1"},
         BadMesh{"truncated.glb", "declares a JSON chunk of 616 bytes, more than its 400 bytes hold"},
         BadMesh{"glb_huge_json.glb", "declares a JSON chunk of 4294967040 bytes, more than its 716 bytes hold"},
         BadMesh{"glb_v1_huge_scene.glb", "declares a JSON chunk of 4294967040 bytes"},
         BadMesh{"glb_huge_bin.glb", "exceeds size of actual data"},
         BadMesh{"glb_huge_view.glb", "out of range"},
+        // JSON that assimp's reader and the checks could read apart: an
+        // invalid UTF-8 byte, text after a NUL, a key given twice.
+        BadMesh{"gltf_shared_bad_utf8.gltf", "expands to more than 1048576 nodes"}, // found by fuzz_mesh
+        BadMesh{"gltf_shared_nul.gltf", "expands to more than 1048576 nodes"},
+        BadMesh{"gltf_shared_duplicate_key.gltf", "/nodes: duplicate key \"nodes\""},
+        // glTF 1.0's node graphs (an object, children by key).
+        BadMesh{"gltf1_chain.gltf", nullptr, 0}, BadMesh{"gltf1_shared.gltf", "expands to more than 1048576 nodes"},
+        BadMesh{"gltf1_deep.gltf", "deeper than 1024 levels"},
+        BadMesh{"gltf1_cycle.gltf", "has a cycle (node n0 is its own descendant)"},
+        BadMesh{"glb1_shared.glb", "expands to more than 1048576 nodes"},
     };
     return cases;
 }

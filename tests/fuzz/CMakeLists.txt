@@ -8,7 +8,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(VKSHADE_HOST ${PROJECT_SOURCE_DIR}/host)
-set(VKSHADE_MESH_SOURCES fuzz_mesh.cpp ${VKSHADE_HOST}/scene.cpp ${VKSHADE_HOST}/mesh.cpp ${VKSHADE_HOST}/geometry.cpp)
+set(VKSHADE_MESH_SOURCES fuzz_mesh.cpp ${VKSHADE_HOST}/json.cpp ${VKSHADE_HOST}/scene.cpp ${VKSHADE_HOST}/mesh.cpp ${VKSHADE_HOST}/geometry.cpp)
 
 # vkshade_fuzzer(NAME SANITIZERS SOURCES...)
 function(vkshade_fuzzer name sanitizers)
@@ -20,7 +20,7 @@ function(vkshade_fuzzer name sanitizers)
   target_link_libraries(${name} PRIVATE glm::glm assimp::assimp nlohmann_json::nlohmann_json)
 endfunction()
 
-vkshade_fuzzer(fuzz_scene fuzzer,address,undefined fuzz_scene.cpp ${VKSHADE_HOST}/scene.cpp)
+vkshade_fuzzer(fuzz_scene fuzzer,address,undefined fuzz_scene.cpp ${VKSHADE_HOST}/json.cpp ${VKSHADE_HOST}/scene.cpp)
 vkshade_fuzzer(fuzz_mesh fuzzer,address,undefined ${VKSHADE_MESH_SOURCES})
 # The same without AddressSanitizer, for exploring: assimp's OBJ reader
 # allocates a fresh 16 MiB buffer per file, which ASan maps, faults in and

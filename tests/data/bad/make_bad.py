@@ -192,3 +192,45 @@ write("glb_huge_bin.glb", good[:bin_at] + struct.pack("<I", 0xFFFFFF00) + good[b
 views = json.loads(json.dumps(doc))
 views["bufferViews"][0]["byteLength"] = 4000000000
 write("glb_huge_view.glb", glb(views, data))
+
+# JSON that assimp's reader (rapidjson) and the checks could read apart: a
+# node bomb behind an invalid UTF-8 byte (the checks' parser refused the
+# text, so they skipped it; found by fuzz_mesh), behind text after a NUL
+# (rapidjson stops there), or in the first of two "nodes" keys (nlohmann
+# keeps the last, rapidjson's lookup finds the first).
+with open(os.path.join(here, "gltf_shared.gltf")) as f:
+    shared = f.read()
+write("gltf_shared_bad_utf8.gltf", shared.replace('"2.0"', '"2.0", "generator": "\xff"').encode("latin-1"))
+write("gltf_shared_nul.gltf", shared.encode() + b"\0 trailing bytes")
+write("gltf_shared_duplicate_key.gltf", shared[:-1] + ', "nodes": [{"mesh": 0}]}')
+
+# glTF 1.0: nodes in an object, children by key. Shared children exploded
+# (13 GB in 40 s); a cycle and a deep chain overflowed assimp's stack.
+def gltf1(nodes):
+    buf = struct.pack("<9f3H2x", 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 2)
+    return json.dumps({
+        "asset": {"version": "1.0"}, "scene": "s0", "scenes": {"s0": {"nodes": ["n0"]}}, "nodes": nodes,
+        "meshes": {"m0": {"primitives": [{"attributes": {"POSITION": "a0"}, "indices": "a1", "mode": 4}]}},
+        "buffers": {"b0": {"byteLength": len(buf),
+                           "uri": "data:application/octet-stream;base64," + base64.b64encode(buf).decode()}},
+        "bufferViews": {"v0": {"buffer": "b0", "byteOffset": 0, "byteLength": 36, "target": 34962},
+                        "v1": {"buffer": "b0", "byteOffset": 36, "byteLength": 6, "target": 34963}},
+        "accessors": {"a0": {"bufferView": "v0", "byteOffset": 0, "componentType": 5126, "count": 3,
+                             "type": "VEC3"},
+                      "a1": {"bufferView": "v1", "byteOffset": 0, "componentType": 5123, "count": 3,
+                             "type": "SCALAR"}}})
+
+
+def chain(levels, fanout):
+    nodes = {f"n{i}": {"children": [f"n{i + 1}"] * fanout} for i in range(levels)}
+    nodes[f"n{levels}"] = {"meshes": ["m0"]}
+    return nodes
+
+
+write("gltf1_chain.gltf", gltf1(chain(3, 1)))  # loads
+write("gltf1_shared.gltf", gltf1(chain(26, 2)))
+write("gltf1_deep.gltf", gltf1(chain(2000, 1)))
+write("gltf1_cycle.gltf", gltf1({"n0": {"children": ["n1"], "meshes": ["m0"]}, "n1": {"children": ["n0"]}}))
+shared1 = gltf1(chain(26, 2)).encode()
+shared1 += b" " * (-len(shared1) % 4)
+write("glb1_shared.glb", b"glTF" + struct.pack("<IIII", 1, 20 + len(shared1), len(shared1), 0) + shared1)
