@@ -500,6 +500,14 @@ void checkGltfNodes(const Json& doc, const std::string& name) {
         for (const auto& [key, node] : nodes->items())
             byKey.emplace(key, byKey.size());
     }
+    // A node named by a child or scene list: by index (2.0) or key (1.0).
+    auto nodeOf = [&](const Json& ref) -> std::optional<std::size_t> {
+        if (nodes->is_array() && ref.is_number_unsigned() && ref.get<std::uint64_t>() < n)
+            return ref.get<std::size_t>();
+        if (nodes->is_object() && ref.is_string())
+            if (const auto k = byKey.find(ref.get<std::string>()); k != byKey.end()) return k->second;
+        return std::nullopt;
+    };
     std::vector<std::vector<std::size_t>> children(n);
     std::vector<std::string> label(n); // for messages: the index, or the 1.0 key
     std::size_t i = 0;
@@ -507,14 +515,8 @@ void checkGltfNodes(const Json& doc, const std::string& name) {
         label[i] = plainLine(key);
         const auto c = node.is_object() ? node.find("children") : node.end();
         if (node.is_object() && c != node.end() && c->is_array())
-            for (const Json& child : *c) {
-                if (nodes->is_array() && child.is_number_unsigned() && child.get<std::uint64_t>() < n)
-                    children[i].push_back(child.get<std::size_t>());
-                if (nodes->is_object() && child.is_string()) {
-                    const auto k = byKey.find(child.get<std::string>());
-                    if (k != byKey.end()) children[i].push_back(k->second);
-                }
-            }
+            for (const Json& child : *c)
+                if (const auto k = nodeOf(child)) children[i].push_back(*k);
         ++i;
     }
     // Iterative post-order DFS: expanded(v) = 1 + sum over children; height(v).
@@ -555,6 +557,21 @@ void checkGltfNodes(const Json& doc, const std::string& name) {
                 throw InputError(name + ": its node hierarchy is deeper than " + std::to_string(kMaxGltfDepth) +
                                  " levels");
             stack.pop_back();
+        }
+    }
+    // A scene's root list may name one node many times, each a copy too
+    // (500,000 roots of one node took 800 MB).
+    const auto scenes = doc.find("scenes");
+    if (scenes == doc.end() || !(scenes->is_array() || scenes->is_object())) return;
+    for (const auto& [key, scene] : scenes->items()) {
+        const auto roots = scene.is_object() ? scene.find("nodes") : scene.end();
+        if (!scene.is_object() || roots == scene.end() || !roots->is_array()) continue;
+        std::uint64_t total = 0;
+        for (const Json& root : *roots) {
+            if (const auto k = nodeOf(root)) total += expanded[*k];
+            if (total > kMaxGltfNodes)
+                throw InputError(name + ": its scene " + plainLine(key) + " expands to more than " +
+                                 std::to_string(kMaxGltfNodes) + " nodes (nodes listed several times)");
         }
     }
 }

@@ -214,7 +214,8 @@ const std::vector<BadMesh>& badMeshes() {
         // glTF node graphs and buffers.
         BadMesh{"gltf_deep.gltf", "deeper than 1024 levels"},
         BadMesh{"gltf_shared.gltf", "expands to more than 1048576 nodes"},
-        BadMesh{"gltf_cycle.gltf", "has a cycle (node 0 is its own descendant)"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
+        BadMesh{"gltf_cycle.gltf", "has a cycle (node 0 is its own descendant)"},
+        BadMesh{"gltf_scene_roots.gltf", "its scene 0 expands to more than 1048576 nodes"}, BadMesh{"gltf_bad_accessor.gltf", "out of range"},
         BadMesh{"gltf_dev_zero.gltf", "/dev/zero"},
         // The same node graphs with the buffer views first: "byteOffset" (it
         // holds "off") within the first 200 bytes let them past the node checks.

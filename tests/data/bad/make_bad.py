@@ -204,6 +204,11 @@ write("gltf_shared_bad_utf8.gltf", shared.replace('"2.0"', '"2.0", "generator": 
 write("gltf_shared_nul.gltf", shared.encode() + b"\0 trailing bytes")
 write("gltf_shared_duplicate_key.gltf", shared[:-1] + ', "nodes": [{"mesh": 0}]}')
 
+# A scene listing one node 600 times, a node of 2047 with its shared
+# descendants: 1.2M nodes, which no node's own count shows.
+write("gltf_scene_roots.gltf", gltf([{"children": [i + 1, i + 1]} for i in range(10)] + [{"mesh": 0}],
+                                    scene_nodes=[0] * 600))
+
 # glTF 1.0: nodes in an object, children by key. Shared children exploded
 # (13 GB in 40 s); a cycle and a deep chain overflowed assimp's stack.
 def gltf1(nodes):
