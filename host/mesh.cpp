@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
@@ -720,6 +721,22 @@ void weldIdenticalVertices(MeshPart& part) {
     part.triangles = std::move(welded.triangles);
 }
 
+// The files assimp opens besides the mesh (an OBJ's MTL, a glTF's buffers)
+// are refused, as if missing, unless regular: a FIFO named by `mtllib`
+// blocked the load forever, and a device never ends.
+class RegularFilesOnly : public Assimp::DefaultIOSystem {
+  public:
+    bool Exists(const char* file) const override {
+        std::error_code ec;
+        return std::filesystem::is_regular_file(file, ec) && Assimp::DefaultIOSystem::Exists(file);
+    }
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(file, ec)) return nullptr;
+        return Assimp::DefaultIOSystem::Open(file, mode);
+    }
+};
+
 } // namespace
 
 Mesh loadMesh(const std::filesystem::path& file) {
@@ -731,6 +748,7 @@ Mesh loadMesh(const std::filesystem::path& file) {
     if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
 
     Assimp::Importer importer;
+    importer.SetIOHandler(new RegularFilesOnly); // the importer owns it
     checkDeclaredSizes(file, name);
     const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
     if (!scene) throw InputError(plainLine(name + ": " + importer.GetErrorString()));

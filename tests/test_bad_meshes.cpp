@@ -3,16 +3,20 @@
 // throws an InputError that names the file and the problem on one line, or
 // returns a usable mesh (finite positions, indices in range) -- never a
 // crash, a hang, a few gigabytes, or a non-finite coordinate. No GPU.
+#include <atomic>
 #include <chrono>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <ostream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -287,6 +291,39 @@ TEST(AssimpInvalidModels, InputErrorOrUsableMesh) {
 }
 
 // A FIFO would block assimp's read forever: refused as not a regular file.
+// A FIFO named by an OBJ's mtllib is not opened (a reader would block until
+// a writer came): the mesh loads with the default material. A watchdog
+// opens the FIFO for writing after a while, which succeeds only where a
+// reader waits, and so ends a blocked load and records it.
+TEST(BadMeshesSpecial, FifoMaterialLibraryIsNotOpened) {
+    const fs::path dir = fs::temp_directory_path() / ("vkshade-fifo-mtl-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path fifo = dir / "m.mtl", obj = dir / "m.obj";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::ofstream(obj) << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+    std::atomic<bool> done{false}, readerWaited{false};
+    std::thread watchdog([&] {
+        for (int i = 0; i < 100 && !done; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        while (!done) {
+            const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+            if (fd >= 0) {
+                readerWaited = true;
+                ::close(fd);
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+    });
+    Outcome o = load(obj);
+    done = true;
+    watchdog.join();
+    fs::remove_all(dir);
+    EXPECT_FALSE(readerWaited) << "the loader opened the FIFO";
+    ASSERT_TRUE(o.loaded) << o.error;
+    expectUsable(o.mesh, obj);
+}
+
 TEST(BadMeshesSpecial, FifoIsRefused) {
     const fs::path fifo = fs::temp_directory_path() / ("vkshade-fifo-" + std::to_string(::getpid()) + ".obj");
     fs::remove(fifo);
