@@ -19,6 +19,7 @@
 
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/fast_atof.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -293,6 +294,126 @@ std::uint64_t binaryListLength(const unsigned char* p, int type, bool bigEndian)
     return u;
 }
 
+// An ASCII PLY's data lines as assimp's line reader (IOStreamBuffer::
+// getNextLine) gives them, one an element instance: where a line starts at a
+// line end (\r, \n, \0 or \f), it skips past the next \n; the line then runs
+// to the next line end, which it consumes. So "a\r\nb", "a\0b" and "a\n\nb"
+// are two lines, "a\n\n\nb" three (the middle one empty).
+class AssimpLines {
+  public:
+    explicit AssimpLines(std::string_view text) : text_(text) {}
+
+    bool next(std::string_view& line) {
+        if (pos_ >= text_.size()) return false;
+        if (isLineEnd(text_[pos_])) {
+            const std::size_t newline = text_.find('\n', pos_);
+            if (newline == text_.npos || newline + 1 >= text_.size()) return false;
+            pos_ = newline + 1;
+        }
+        std::size_t end = pos_;
+        while (end < text_.size() && !isLineEnd(text_[end]))
+            ++end;
+        line = text_.substr(pos_, end - pos_);
+        pos_ = end + 1;
+        return true;
+    }
+
+  private:
+    static bool isLineEnd(char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; }
+    std::string_view text_;
+    std::size_t pos_ = 0;
+};
+
+// The element names assimp's PLY reader knows (PLY::Element::ParseSemantic,
+// TextureFile aside): it reads their count and instances.
+bool knownPlyElement(std::string_view n) {
+    return n == "vertex" || n == "face" || n == "tristrips" || n == "edge" || n == "material";
+}
+
+// One value of the type as assimp's reader takes it at s (strtoul10 for the
+// unsigned types, strtol10 for the signed ones, fast_atoreal_move for float
+// and double: assimp's own functions): the characters it takes, and its value
+// as a list length. nullopt: assimp gives up on the file there.
+// (What fast_atoreal_move throws: assimp's DeadlyImportError is not part of
+// the library's exported API.)
+struct NotANumber {
+    template <typename... Parts> explicit NotANumber(Parts&&...) {}
+};
+
+std::optional<std::size_t> plyValue(const char* s, const PlyType& type, std::uint64_t& length) {
+    const char* out = s;
+    try {
+        if (type.isFloat && type.size == 4) {
+            float f = 0.0f;
+            out = Assimp::fast_atoreal_move<float, NotANumber>(s, f);
+            length = listLength(f);
+        } else if (type.isFloat) {
+            double d = 0.0;
+            out = Assimp::fast_atoreal_move<double, NotANumber>(s, d);
+            length = listLength(d);
+        } else if (type.isSigned) {
+            length = static_cast<unsigned>(Assimp::strtol10(s, &out)); // as assimp converts it
+        } else {
+            length = Assimp::strtoul10(s, &out);
+        }
+    } catch (const NotANumber&) {
+        return std::nullopt;
+    }
+    return static_cast<std::size_t>(out - s);
+}
+
+// Reads an ASCII instance of element e from its line as assimp's reader
+// does (PLY::PropertyInstance::ParseInstance), for the list lengths it
+// allocates: one above what the rest of the line has room for is refused.
+// So is a list after a property that ends the line: the reader then skips
+// the '\n' that its line buffer holds after the line and reads on into what
+// earlier, longer lines left there (stale bytes: a 411-byte file made it
+// allocate 18 GB). false: assimp gives up on the file at this instance.
+bool readPlyInstance(const std::string& line, const PlyElement& e, std::uint64_t index, const std::string& name) {
+    const std::string buffer = line + '\n'; // and c_str()'s NUL
+    const std::size_t end = line.size();
+    const std::string instance = name + ": " + plainLine(e.name) + " " + std::to_string(index);
+    std::size_t c = 0;
+    auto skip = [&](std::string_view chars) { // SkipSpaces, SkipSpacesAndLineEnd
+        while (c < buffer.size() && chars.find(buffer[c]) != chars.npos)
+            ++c;
+    };
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const PlyProperty& p = e.properties[k];
+        if (c > end) { // past the line: stale bytes, of which a list takes its length
+            for (std::size_t rest = k; rest < e.properties.size(); ++rest)
+                if (e.properties[rest].list)
+                    throw InputError(instance + " has fewer values than its properties (assimp would read a "
+                                                "list's length from past the end of its line)");
+            return true;
+        }
+        skip(" \t");
+        if (c == end) return true; // at the line's end: this property and the rest read nothing
+        std::uint64_t n = 0;
+        const std::size_t start = c;
+        const auto taken = plyValue(buffer.c_str() + c, kPlyTypes[p.list ? p.countType : p.type], n);
+        if (!taken) return false;
+        c += *taken;
+        if (p.list) {
+            if (n > end - start)
+                throw InputError(instance + " declares a list of " +
+                                 (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
+                                 " values, more than the file holds");
+            for (std::uint64_t j = 0; j < n; ++j) {
+                skip(" \t");
+                if (c == end) return true; // the list's values end the line: nothing more is read
+                std::uint64_t unused = 0;
+                const auto value = plyValue(buffer.c_str() + c, kPlyTypes[p.type], unused);
+                if (!value) return false;
+                if (*value == 0) break; // the rest take nothing either
+                c += *value;
+            }
+        }
+        skip(" \t\r\n");
+    }
+    return true;
+}
+
 // PLY: each ASCII element instance is one line (assimp reads line by line);
 // a binary instance takes its properties' bytes. A list may not declare more
 // values than its line has bytes (ASCII) or than the file has left (binary).
@@ -345,7 +466,7 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
             // TextureFile nothing (found by fuzz_mesh: "element 8888...x 3" had
             // it make billions of instances).
             const std::string_view n = w[1];
-            const bool known = n == "vertex" || n == "face" || n == "tristrips" || n == "edge" || n == "material";
+            const bool known = knownPlyElement(n);
             std::size_t at = 0;
             const std::uint64_t count = n == "TextureFile" ? 0
                                         : known            ? (w.size() >= 3 ? parseCount(w[2], at).value_or(0) : 0)
@@ -393,40 +514,33 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
     };
 
     if (format == "ascii") {
-        const std::uint64_t lines = lineCount(data);
-        std::uint64_t instances = 0;
+        // Every instance has a line of its own: assimp reads a missing one's
+        // values from what its line buffer last held.
+        std::uint64_t lines = 0, instances = 0;
+        std::string_view line;
+        for (AssimpLines counter(data); counter.next(line);)
+            ++lines;
         for (const PlyElement& e : elements)
             instances += e.count;
         if (instances > lines) tooSmall();
-        std::size_t at = 0;
+        // assimp reads the instances of the elements it knows; it skips the
+        // lines of the others.
+        AssimpLines reader(data);
         for (const PlyElement& e : elements) {
-            const bool hasList = std::any_of(e.properties.begin(), e.properties.end(),
-                                             [](const PlyProperty& p) { return p.list; });
-            for (std::uint64_t i = 0; i < e.count && at < data.size(); ++i) {
-                std::size_t eol = data.find('\n', at);
-                if (eol == data.npos) eol = data.size();
-                const std::string_view line = data.substr(at, eol - at);
-                at = eol + 1;
-                if (!hasList) continue;
-                const std::vector<std::string_view> w = words(line);
-                std::size_t k = 0;
-                for (const PlyProperty& p : e.properties) {
-                    if (k >= w.size()) break;
-                    if (!p.list) {
-                        ++k;
-                        continue;
-                    }
-                    const std::string token(w[k++]);
-                    const std::uint64_t n = listLength(std::strtod(token.c_str(), nullptr));
-                    if (n > line.size()) listTooLong(e, i, n);
-                    k += static_cast<std::size_t>(n);
-                }
-            }
+            const bool read = std::any_of(e.properties.begin(), e.properties.end(),
+                                          [](const PlyProperty& p) { return p.list; }) &&
+                              knownPlyElement(e.name);
+            for (std::uint64_t i = 0; i < e.count && reader.next(line); ++i)
+                if (read && !readPlyInstance(std::string(line), e, i, name)) return;
         }
         return;
     }
-    const bool bigEndian = format == "binary_big_endian";
-    if (!bigEndian && format != "binary_little_endian") { // whatever assimp makes of it, a byte each
+    // assimp reads any format that starts with "binary_" as binary, big-endian
+    // where a 'b' or 'B' follows (found by fuzz_mesh: "binary_little_\xf3...
+    // endian" was read as little-endian, its lists unchecked here).
+    const bool binary = format.starts_with("binary_");
+    const bool bigEndian = binary && format.size() > 7 && (format[7] == 'b' || format[7] == 'B');
+    if (!binary) { // whatever assimp makes of it, a byte each
         std::uint64_t instances = 0;
         for (const PlyElement& e : elements)
             instances = std::min(instances + e.count, kSaturated / 2);

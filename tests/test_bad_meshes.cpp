@@ -181,7 +181,7 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"huge_faces_binary.ply", "300000000 face elements"},
         BadMesh{"huge_list.ply", "face 0 declares a list of 300000000 values"},
         BadMesh{"huge_list_binary.ply", "face 0 declares a list of 300000000 values"},
-        BadMesh{"negative_list.ply", "a negative or huge number of values"},
+        BadMesh{"negative_list.ply", "face 0 declares a list of 4294967295 values"},
         BadMesh{"huge_count.stl", "STL"},
         // A face without indices (assimp's triangulation aborted the process) is skipped.
         BadMesh{"empty_face.ply", nullptr, 1}, BadMesh{"empty_face_binary.ply", "no triangles"},
@@ -198,6 +198,13 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"end_header_words.ply", "end_header line is not exactly \"end_header\""},
         BadMesh{"line_end_no_newline.ply", "starts with a line end and has no newline"},
         BadMesh{"two_face_elements.ply", "declares element 'face' twice"}, // assimp wrote past its arrays
+        // ASCII data read as assimp reads it (found by fuzz_mesh: 18 GB).
+        BadMesh{"ply_list_past_line.ply", "face 0 has fewer values than its properties"},
+        BadMesh{"ply_value_in_parts.ply", "face 0 declares a list of 294967296 values"},
+        BadMesh{"ply_nul_splits_line.ply", "face 1 declares a list of 4000000000 values"},
+        BadMesh{"ply_crlf.ply", nullptr, 0},
+        BadMesh{"ply_format_binary_other.ply", "face 0 declares a list of 300000000 values"},
+        BadMesh{"ply_format_binary_b.ply", "face 0 declares a list of 300000000 values"},
         BadMesh{"two_formats.ply", "more than one format line"}, BadMesh{"ply_named.gltf", "is not glTF"},
         // Indices out of range. assimp's OFF reader clamps them to the last vertex.
         BadMesh{"index_range.obj", "index out of range"}, BadMesh{"index_negative.obj", "index out of range"},

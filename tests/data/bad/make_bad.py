@@ -204,6 +204,24 @@ write("gltf_shared_bad_utf8.gltf", shared.replace('"2.0"', '"2.0", "generator": 
 write("gltf_shared_nul.gltf", shared.encode() + b"\0 trailing bytes")
 write("gltf_shared_duplicate_key.gltf", shared[:-1] + ', "nodes": [{"mesh": 0}]}')
 
+# ASCII PLY data as assimp's reader reads it: a line per instance, split at
+# \r, \0 and \f too, each value as far as its parser goes, and a list after a
+# property that ends its line read from the bytes earlier lines left in its
+# buffer (found by fuzz_mesh: 18 GB).
+FLAGGED_HEAD = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                "property float z\nelement face {f}\nproperty int flags\n"
+                "property list {ct} int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n")
+write("ply_list_past_line.ply", FLAGGED_HEAD.format(f=1, ct="uchar") + "7\n")
+write("ply_value_in_parts.ply", FLAGGED_HEAD.format(f=1, ct="int") + "1-4000000000 0 1 2\n")
+write("ply_nul_splits_line.ply", ply_head(3, 2) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\0" + "4000000000 0 1 2\n")
+# Any format "binary_..." is binary to assimp, big-endian after a 'b' (found
+# by fuzz_mesh: "binary_little_\xf3...endian" was binary, its lists unchecked).
+write("ply_format_binary_other.ply", ply_head(3, 1, "binary_lsb", "uint") +
+      struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<I3i", 300000000, 0, 1, 2))
+write("ply_format_binary_b.ply", ply_head(3, 1, "binary_b", "uint") +
+      struct.pack(">9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack(">I3i", 300000000, 0, 1, 2))
+write("ply_crlf.ply", ply_head(3, 1).replace("\n", "\r\n") + "0 0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n")
+
 # A scene listing one node 600 times, a node of 2047 with its shared
 # descendants: 1.2M nodes, which no node's own count shows.
 write("gltf_scene_roots.gltf", gltf([{"children": [i + 1, i + 1]} for i in range(10)] + [{"mesh": 0}],
