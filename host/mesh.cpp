@@ -369,10 +369,13 @@ std::optional<std::size_t> plyValue(const char* s, const PlyType& type, std::uin
 // the '\n' that its line buffer holds after the line and reads on into what
 // earlier, longer lines left there (stale bytes: a 411-byte file made it
 // allocate 18 GB). false: assimp gives up on the file at this instance.
-bool readPlyInstance(const std::string& line, const PlyElement& e, std::uint64_t index, const std::string& name) {
-    const std::string buffer = line + '\n'; // and c_str()'s NUL
+// buffer: scratch, reused from line to line.
+bool readPlyInstance(std::string_view line, const PlyElement& e, std::uint64_t index, const std::string& name,
+                     std::string& buffer) {
+    buffer.assign(line);
+    buffer += '\n'; // and c_str()'s NUL
     const std::size_t end = line.size();
-    const std::string instance = name + ": " + plainLine(e.name) + " " + std::to_string(index);
+    auto instance = [&] { return name + ": " + plainLine(e.name) + " " + std::to_string(index); };
     std::size_t c = 0;
     auto skip = [&](std::string_view chars) { // SkipSpaces, SkipSpacesAndLineEnd
         while (c < buffer.size() && chars.find(buffer[c]) != chars.npos)
@@ -383,7 +386,7 @@ bool readPlyInstance(const std::string& line, const PlyElement& e, std::uint64_t
         if (c > end) { // past the line: stale bytes, of which a list takes its length
             for (std::size_t rest = k; rest < e.properties.size(); ++rest)
                 if (e.properties[rest].list)
-                    throw InputError(instance + " has fewer values than its properties (assimp would read a "
+                    throw InputError(instance() + " has fewer values than its properties (assimp would read a "
                                                 "list's length from past the end of its line)");
             return true;
         }
@@ -396,7 +399,7 @@ bool readPlyInstance(const std::string& line, const PlyElement& e, std::uint64_t
         c += *taken;
         if (p.list) {
             if (n > end - start)
-                throw InputError(instance + " declares a list of " +
+                throw InputError(instance() + " declares a list of " +
                                  (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
                                  " values, more than the file holds");
             for (std::uint64_t j = 0; j < n; ++j) {
@@ -526,12 +529,13 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
         // assimp reads the instances of the elements it knows; it skips the
         // lines of the others.
         AssimpLines reader(data);
+        std::string scratch;
         for (const PlyElement& e : elements) {
             const bool read = std::any_of(e.properties.begin(), e.properties.end(),
                                           [](const PlyProperty& p) { return p.list; }) &&
                               knownPlyElement(e.name);
             for (std::uint64_t i = 0; i < e.count && reader.next(line); ++i)
-                if (read && !readPlyInstance(std::string(line), e, i, name)) return;
+                if (read && !readPlyInstance(line, e, i, name, scratch)) return;
         }
         return;
     }
