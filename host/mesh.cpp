@@ -362,6 +362,14 @@ std::optional<std::size_t> plyValue(const char* s, const PlyType& type, std::uin
     return static_cast<std::size_t>(out - s);
 }
 
+// The message for instance i of e declaring a list of n values (kSaturated:
+// negative or beyond 64 bits) that the file cannot hold.
+std::string plyListTooLong(const std::string& name, const PlyElement& e, std::uint64_t i, std::uint64_t n) {
+    return name + ": " + plainLine(e.name) + " " + std::to_string(i) + " declares a list of " +
+           (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
+           " values, more than the file holds";
+}
+
 // Reads an ASCII instance of element e from its line as assimp's reader
 // does (PLY::PropertyInstance::ParseInstance), for the list lengths it
 // allocates: one above what the rest of the line has room for is refused.
@@ -375,7 +383,6 @@ bool readPlyInstance(std::string_view line, const PlyElement& e, std::uint64_t i
     buffer.assign(line);
     buffer += '\n'; // and c_str()'s NUL
     const std::size_t end = line.size();
-    auto instance = [&] { return name + ": " + plainLine(e.name) + " " + std::to_string(index); };
     std::size_t c = 0;
     auto skip = [&](std::string_view chars) { // SkipSpaces, SkipSpacesAndLineEnd
         while (c < buffer.size() && chars.find(buffer[c]) != chars.npos)
@@ -386,8 +393,9 @@ bool readPlyInstance(std::string_view line, const PlyElement& e, std::uint64_t i
         if (c > end) { // past the line: stale bytes, of which a list takes its length
             for (std::size_t rest = k; rest < e.properties.size(); ++rest)
                 if (e.properties[rest].list)
-                    throw InputError(instance() + " has fewer values than its properties (assimp would read a "
-                                                "list's length from past the end of its line)");
+                    throw InputError(name + ": " + plainLine(e.name) + " " + std::to_string(index) +
+                                     " has fewer values than its properties (assimp would read a list's length "
+                                     "from past the end of its line)");
             return true;
         }
         skip(" \t");
@@ -398,10 +406,7 @@ bool readPlyInstance(std::string_view line, const PlyElement& e, std::uint64_t i
         if (!taken) return false;
         c += *taken;
         if (p.list) {
-            if (n > end - start)
-                throw InputError(instance() + " declares a list of " +
-                                 (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
-                                 " values, more than the file holds");
+            if (n > end - start) throw InputError(plyListTooLong(name, e, index, n));
             for (std::uint64_t j = 0; j < n; ++j) {
                 skip(" \t");
                 if (c == end) return true; // the list's values end the line: nothing more is read
@@ -511,9 +516,7 @@ void checkPly(std::string_view text, std::size_t first, const std::string& name)
         if (e.count > kMaxCount) tooSmall();
     const std::string_view data = text.substr(pos);
     auto listTooLong = [&](const PlyElement& e, std::uint64_t i, std::uint64_t n) {
-        throw InputError(name + ": " + plainLine(e.name) + " " + std::to_string(i) + " declares a list of " +
-                         (n == kSaturated ? std::string("a negative or huge number of") : std::to_string(n)) +
-                         " values, more than the file holds");
+        throw InputError(plyListTooLong(name, e, i, n));
     };
 
     if (format == "ascii") {
