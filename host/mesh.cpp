@@ -11,15 +11,18 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <unordered_map>
 #include <vector>
 
+#include <assimp/BaseImporter.h>
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/fast_atof.h>
+#include <assimp/importerdesc.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -742,10 +745,11 @@ std::optional<std::size_t> assimpFirstLine(std::string_view text) {
 }
 
 // Which checks apply. assimp picks the importer by extension only when one
-// importer alone claims it (.obj, .off, .ply, .stl); otherwise (.gltf is
-// claimed by two, an unknown extension by none) it asks every importer
-// whether it can read the content: a file that starts with "ply" is read as
-// PLY, one with "off" near its start may be read as OFF.
+// importer alone claims it (.obj, .off, .ply, .stl); otherwise (.gltf and
+// .glb are claimed by two; other extensions never get here: loadMesh) it
+// asks every importer whether it can read the content: a file that starts
+// with "ply" is read as PLY, one with "off" near its start may be read as
+// OFF.
 void checkDeclaredSizes(const std::filesystem::path& file, const std::string& name) {
     std::error_code ec;
     const std::uint64_t size = std::filesystem::file_size(file, ec);
@@ -858,6 +862,40 @@ class RegularFilesOnly : public Assimp::DefaultIOSystem {
     }
 };
 
+// The mesh formats vkshade reads, by extension, and so the assimp importers
+// it keeps (Wavefront OBJ, OFF, PLY, STL, glTF 1.0 and 2.0): the checks
+// above are written for them, and they are tested and fuzzed. assimp's
+// forty-odd others are not: test models of FBX, ASE, COB, 3MF and Collada
+// (.zae) with a few bytes changed crashed the process (SIGSEGV, or an abort
+// on an assertion or an uncaught exception).
+constexpr std::string_view kMeshExtensions[] = {".obj", ".off", ".ply", ".stl", ".gltf", ".glb"};
+constexpr const char* kMeshExtensionList = ".obj, .off, .ply, .stl, .gltf and .glb";
+
+bool meshExtension(std::string_view ext) {
+    return std::ranges::find(kMeshExtensions, ext) != std::end(kMeshExtensions);
+}
+
+// Removes (and deletes) every importer that reads none of kMeshExtensions.
+// Where no importer claims a file by its extension (a .gltf that neither
+// glTF importer takes), assimp offers it to each importer that finds its
+// own keywords in the text: a valid JSON .gltf with "MD5Version" or
+// "*3DSMAX_ASCIIEXPORT" in a string went to the MD5 or ASE importer.
+void keepMeshImporters(Assimp::Importer& importer) {
+    std::vector<Assimp::BaseImporter*> others;
+    for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+        const aiImporterDesc* desc = importer.GetImporterInfo(i);
+        bool reads = false;
+        std::istringstream extensions(desc && desc->mFileExtensions ? desc->mFileExtensions : "");
+        for (std::string ext; extensions >> ext;)
+            reads = reads || meshExtension(lowercase(ext.insert(0, 1, '.')));
+        if (!reads) others.push_back(importer.GetImporter(i));
+    }
+    for (Assimp::BaseImporter* other : others) {
+        importer.UnregisterLoader(other); // which leaves it to the caller
+        delete other;
+    }
+}
+
 } // namespace
 
 Mesh loadMesh(const std::filesystem::path& file) {
@@ -867,11 +905,22 @@ Mesh loadMesh(const std::filesystem::path& file) {
     if (std::filesystem::is_directory(file, ec)) throw InputError(name + ": is a directory");
     // A FIFO or a device would block or never end.
     if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": not a regular file");
+    const std::string ext = lowercase(file.extension().string());
+    if (!meshExtension(ext))
+        throw InputError(name + ": unsupported mesh format " +
+                         (ext.empty() ? std::string("(no file extension)") : "'" + plainLine(ext) + "'") +
+                         "; vkshade reads " + kMeshExtensionList);
 
     Assimp::Importer importer;
     importer.SetIOHandler(new RegularFilesOnly); // the importer owns it
+    keepMeshImporters(importer);
     checkDeclaredSizes(file, name);
     const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+    // Only a .gltf or .glb meets no importer (the others are claimed by
+    // their extension): both glTF importers refused its content.
+    if (!scene && std::string_view(importer.GetErrorString()).starts_with("No suitable reader found"))
+        throw InputError(name + ": is not glTF that assimp reads (neither its glTF 1.0 nor its 2.0 importer "
+                                "takes it)");
     if (!scene) throw InputError(plainLine(name + ": " + importer.GetErrorString()));
     // assimp 5.2's triangulation asserts, aborting the process, when a mesh's
     // mPrimitiveTypes claims polygons that its faces do not have (as some

@@ -25,8 +25,9 @@ struct Mesh {
     std::size_t skippedFaces = 0; // points, lines and invalid faces that were dropped
 };
 
-// Loads a mesh file (OBJ+MTL, OFF, PLY, STL, glTF, ...). assimp triangulates;
-// it never generates or smooths normals. Throws InputError naming the file.
+// Loads a mesh file: OBJ+MTL, OFF, PLY, STL or glTF (.gltf, .glb), by its
+// extension; any other is refused. assimp triangulates; it never generates
+// or smooths normals. Throws InputError naming the file.
 Mesh loadMesh(const std::filesystem::path& file);
 
 } // namespace vkshade

@@ -250,6 +250,13 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"gltf1_deep.gltf", "deeper than 1024 levels"},
         BadMesh{"gltf1_cycle.gltf", "has a cycle (node n0 is its own descendant)"},
         BadMesh{"glb1_shared.glb", "expands to more than 1048576 nodes"},
+        // Formats vkshade does not read, and assimp's other importers, which
+        // took a .gltf holding their keywords (MD5's refused it, ASE's made 8
+        // triangles of it).
+        BadMesh{"unsupported_format.3ds", "unsupported mesh format '.3ds'; vkshade reads .obj, .off, .ply"},
+        BadMesh{"no_extension", "unsupported mesh format (no file extension)"},
+        BadMesh{"gltf_md5_keywords.gltf", "is not glTF that assimp reads"},
+        BadMesh{"gltf_ase_keywords.gltf", "is not glTF that assimp reads"},
     };
     return cases;
 }

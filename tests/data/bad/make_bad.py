@@ -257,3 +257,12 @@ write("gltf1_cycle.gltf", gltf1({"n0": {"children": ["n1"], "meshes": ["m0"]}, "
 shared1 = gltf1(chain(26, 2)).encode()
 shared1 += b" " * (-len(shared1) % 4)
 write("glb1_shared.glb", b"glTF" + struct.pack("<IIII", 1, 20 + len(shared1), len(shared1), 0) + shared1)
+
+# Formats vkshade does not read: assimp's other importers crashed on test
+# models with a few bytes changed (FBX, ASE, COB, 3MF, Collada .zae). A valid
+# JSON .gltf that neither glTF importer takes went to any importer whose
+# keywords it holds (here MD5's and ASE's).
+write("unsupported_format.3ds", b"MM\x10\x00\x00\x00\x02\x00\x0a\x00\x00\x00\x03\x00\x00\x00")
+write("no_extension", TRI_OBJ)
+write("gltf_md5_keywords.gltf", json.dumps({"asset": "MD5Version 10 commandline \"x\" numJoints 0 numMeshes 0"}))
+write("gltf_ase_keywords.gltf", json.dumps({"asset": "*3DSMAX_ASCIIEXPORT 200 *SCENE { }"}))
