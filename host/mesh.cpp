@@ -21,6 +21,7 @@
 #include <assimp/BaseImporter.h>
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/ParsingUtils.h>
 #include <assimp/fast_atof.h>
 #include <assimp/importerdesc.h>
 #include <assimp/material.h>
@@ -184,43 +185,79 @@ std::uint64_t lineCount(std::string_view text) {
     return 1 + static_cast<std::uint64_t>(std::max(lf, cr));
 }
 
-// OFF ([ST][C][N][4][n]OFF, optional dimension, then vertex face edge counts;
-// '#' comments anywhere): every vertex and every face takes a line.
-void checkOff(std::string_view text, const std::string& name) {
-    const std::uint64_t fileSize = text.size();
-    std::size_t pos = 0;
-    auto next = [&] {
-        for (;;) {
-            while (pos < text.size() && isSpace(text[pos]))
-                ++pos;
-            if (pos >= text.size() || text[pos] != '#') return;
-            while (pos < text.size() && text[pos] != '\n')
-                ++pos;
+// OFF, as assimp's OFF reader (OFFLoader.cpp) reads it, with assimp's own
+// parsing functions: the header's flags ST, C, N, 4 and n, in that order,
+// then OFF, an optional dimension, and the vertex, face and edge counts
+// (strtoul10: 32 bits, wrapping), its tokens apart by spaces, line ends and
+// lines that start with '#' (NextToken: such a comment ends at a \r as well
+// as a \n). The reader allocates every vertex and face the header declares,
+// then reads a line for each (GetNextLine). Refused: more vertices and faces
+// than the file has lines (a 74-byte file whose comment ended at a \r took
+// 2.2 GB, found by fuzz_mesh); and more face lines of 0 or over 9 vertices
+// than it declares faces: the reader drops each such line and counts its
+// faces down without counting the line read, so the count wraps to about
+// 2^32 and assimp's validation reads on past the faces' array.
+void checkOff(std::string_view file, const std::string& name) {
+    // assimp's buffer: without a UTF-8 byte-order mark (TextFileToBuffer
+    // drops it), NUL-terminated.
+    const std::string text(file.starts_with("\xef\xbb\xbf") ? file.substr(3) : file);
+    const char* car = text.c_str();
+    const char* const end = car + text.size() + 1;
+    auto nextToken = [&] {
+        Assimp::SkipSpacesAndLineEnd(&car);
+        while (car < end && (*car == '#' || *car == '\n' || *car == '\r')) {
+            Assimp::SkipLine(&car);
+            Assimp::SkipSpacesAndLineEnd(&car);
         }
     };
-    next();
-    std::size_t keyword = pos;
-    while (keyword < text.size() && std::strchr("STCN4n", text[keyword]) && text[keyword] != '\0')
-        ++keyword;
-    const bool dimension = keyword > pos && text[keyword - 1] == 'n';
-    if (text.substr(keyword, 3) == "OFF") {
-        pos = keyword + 3;
-        next();
-        if (dimension) {
-            if (!parseCount(text, pos)) return;
-            next();
+    nextToken();
+    bool dimension = false;
+    if (car < end - 2 && car[0] == 'S' && car[1] == 'T') car += 2;
+    if (car < end - 1 && car[0] == 'C') ++car;
+    if (car < end - 1 && car[0] == 'N') ++car;
+    if (car < end - 1 && car[0] == '4') ++car;
+    if (car < end - 1 && car[0] == 'n') {
+        dimension = true;
+        ++car;
+    }
+    if (car < end - 3 && car[0] == 'O' && car[1] == 'F' && car[2] == 'F') {
+        car += 3;
+        nextToken();
+    } else {
+        nextToken();
+        if (car >= end - 1 || *car < '0' || *car > '9') return; // assimp: "Header is invalid"
+    }
+    if (dimension) {
+        if (Assimp::strtoul10(car, &car) > 3) return; // assimp refuses more than 3 coordinates
+        nextToken();
+    }
+    nextToken();
+    const unsigned vertices = Assimp::strtoul10(car, &car);
+    nextToken();
+    const unsigned faces = Assimp::strtoul10(car, &car);
+    nextToken();
+    Assimp::strtoul10(car, &car); // the edge count
+    nextToken();
+    if (vertices == 0 || faces == 0) return; // assimp refuses the header
+    if (std::uint64_t(vertices) + faces > lineCount(std::string_view(car, static_cast<std::size_t>(end - 1 - car))))
+        throw InputError(fileTooSmall(
+            name, std::to_string(vertices) + " vertices and " + std::to_string(faces) + " faces", file.size()));
+    char line[Assimp::BufferSize + 1]; // GetNextLine ends a full line's copy one past it
+    const char* buffer = car;
+    for (unsigned i = 0; i < vertices && Assimp::GetNextLine(buffer, line); ++i) {
+    }
+    std::uint64_t dropped = 0;
+    for (unsigned read = 0; read < faces && Assimp::GetNextLine(buffer, line);) {
+        const char* sz = line;
+        Assimp::SkipSpaces(&sz);
+        const unsigned n = Assimp::strtoul10(sz, &sz);
+        if (n != 0 && n <= 9) {
+            ++read;
+        } else if (++dropped > faces) {
+            throw InputError(name + ": has more face lines of 0 or over 9 vertices than the " +
+                             std::to_string(faces) + " faces it declares (assimp would count its faces below zero)");
         }
     }
-    const auto vertices = parseCount(text, pos);
-    next();
-    const auto faces = parseCount(text, pos);
-    if (!vertices || !faces) return; // assimp reports the broken header
-    if (*vertices > kMaxCount || *faces > kMaxCount ||
-        *vertices + *faces > lineCount(text.substr(std::min<std::size_t>(pos, text.size()))))
-        throw InputError(fileTooSmall(name,
-                                      std::to_string(*vertices) + " vertices and " + std::to_string(*faces) +
-                                          " faces",
-                                      fileSize));
 }
 
 struct PlyProperty {

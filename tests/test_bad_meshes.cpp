@@ -176,7 +176,14 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"utf16_bom.obj", "UTF-16"}, BadMesh{"utf16_nobom.obj", "UTF-16"},
         // Absurd declared counts: refused before assimp allocates them.
         BadMesh{"huge_vertices.off", kDeclaresMore}, BadMesh{"huge_faces.off", kDeclaresMore},
-        BadMesh{"huge_64bit.off", "declares 353535235358 vertices"},
+        // 353535235358 as assimp's 32-bit strtoul10 reads it (it wraps).
+        BadMesh{"huge_64bit.off", "declares 1347917086 vertices"},
+        // OFF tokenized as assimp's reader does: a comment ends at a \r too
+        // (fuzz_mesh), a UTF-8 byte-order mark is dropped; face lines it
+        // drops count its faces down.
+        BadMesh{"off_comment_cr.off", "declares 4000000000 vertices and 1 faces"},
+        BadMesh{"off_utf8_bom.off", "declares 4000000000 vertices and 1 faces"},
+        BadMesh{"off_dropped_faces.off", "more face lines of 0 or over 9 vertices than the 1 faces"},
         BadMesh{"huge_vertices.ply", "declares 4000000000 vertex"},
         BadMesh{"huge_faces_binary.ply", "300000000 face elements"},
         BadMesh{"huge_list.ply", "face 0 declares a list of 300000000 values"},

@@ -266,3 +266,11 @@ write("unsupported_format.3ds", b"MM\x10\x00\x00\x00\x02\x00\x0a\x00\x00\x00\x03
 write("no_extension", TRI_OBJ)
 write("gltf_md5_keywords.gltf", json.dumps({"asset": "MD5Version 10 commandline \"x\" numJoints 0 numMeshes 0"}))
 write("gltf_ase_keywords.gltf", json.dumps({"asset": "*3DSMAX_ASCIIEXPORT 200 *SCENE { }"}))
+
+# OFF as assimp's reader tokenizes it: a '#' comment ends at a \r too (the
+# fuzz_mesh finding: 74 bytes, 2.2 GB), a UTF-8 byte-order mark is dropped,
+# and a face line of 0 or over 9 vertices counts the faces down without
+# counting as read (more of them than faces wrap the count).
+write("off_comment_cr.off", "OFF\n# a comment that ends at a carriage return\r4000000000 1 0\n0 0 0\n")
+write("off_utf8_bom.off", b"\xef\xbb\xbfOFF\n4000000000 1 0\n0 0 0\n")
+write("off_dropped_faces.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0\n0\n0\n3 0 1 2\n")
