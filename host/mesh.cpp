@@ -185,6 +185,87 @@ std::uint64_t lineCount(std::string_view text) {
     return 1 + static_cast<std::uint64_t>(std::max(lf, cr));
 }
 
+// An OBJ's `l` statements, as assimp's OBJ reader reads them: its line
+// buffer (IOStreamBuffer::getNextDataLine: a statement ends at a \r, \n,
+// \0 or \f, and a '\\' before a line end continues it after the next \n)
+// and its face parser (ObjFileParser::getFace, with ::atoi at each
+// character that is not a space, '/' or a line end). assimp turns a line
+// of n vertices into n - 1 segments and copies 2n - 2 vertices, except that
+// for n = 1 it copies one vertex it did not count: a later line of three or
+// more vertices then writes past the mesh's vertex array (found by
+// fuzz_mesh: a 701-byte file corrupted the heap, "malloc(): corrupted top
+// size"). Refused: an `l` statement of one vertex, and one that sends the
+// parser past its end into bytes that earlier statements left in its
+// buffer (an index after a normal's slot, or a vertical tab that ::atoi
+// skips together with the line end), where no count can be known.
+void checkObjLines(std::string_view text, const std::string& name) {
+    const std::size_t size = text.size();
+    auto at = [&](std::size_t i) { return i < size ? text[i] : '\n'; };
+    auto lineEnd = [](char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; };
+    auto space = [&](char c) { return c == ' ' || c == '\t' || lineEnd(c); }; // IsSpaceOrNewLine
+    auto refuse = [&](std::size_t start, const std::string& what) {
+        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(start), '\n');
+        throw InputError(name + ": line " + std::to_string(line) + ": " + what);
+    };
+    bool vt = false, vn = false; // texture coordinates and normals read so far
+    std::string s;
+    for (std::size_t pos = 0; pos < size;) {
+        const std::size_t start = pos;
+        char first = '\0', second = '\0'; // the statement's, after any continuation
+        std::size_t copied = 0;
+        s.clear();
+        for (;;) {
+            if (at(pos) == '\\' && lineEnd(at(pos + 1))) {
+                ++pos;
+                while (pos < size && text[pos] != '\n')
+                    ++pos;
+                ++pos;
+            } else if (lineEnd(at(pos))) {
+                break;
+            }
+            const char c = at(pos);
+            first = copied == 0 ? c : first;
+            second = copied == 1 ? c : second;
+            ++copied;
+            if (first == 'l') s += c;
+            if (++pos >= size) break;
+        }
+        ++pos;
+        vt = vt || (first == 'v' && second == 't');
+        vn = vn || (first == 'v' && second == 'n');
+        if (first != 'l') continue;
+        s += '\n';
+        std::size_t p = 0;
+        while (p < s.size() && !space(s[p])) // the keyword (getNextToken)
+            ++p;
+        while (p < s.size() && space(s[p]) && !lineEnd(s[p]))
+            ++p;
+        int vertices = 0, slot = 0;
+        for (; p < s.size() && !lineEnd(s[p]);) {
+            int step = 1;
+            if (s[p] == '/') {
+                ++slot;
+            } else if (space(s[p])) {
+                slot = 0;
+            } else {
+                if (std::isspace(static_cast<unsigned char>(s[p])) &&
+                    s.find_first_not_of(" \t\n\v\f\r", p) == std::string::npos)
+                    refuse(start, "an 'l' statement that assimp's reader would read past its end");
+                const int value = std::atoi(s.c_str() + p);
+                for (int t = value < 0 ? (++step, value) : value; (t /= 10) != 0;)
+                    ++step;
+                if (slot == 1 && !vt && vn) slot = 2; // no texture coordinates: the normal's slot
+                if (value == 0) return;               // assimp: "Invalid face index"
+                if (slot == 0) ++vertices;
+                if (slot > 2) refuse(start, "an 'l' statement that assimp's reader would read past its end");
+            }
+            p += static_cast<std::size_t>(step);
+        }
+        if (vertices == 1)
+            refuse(start, "an 'l' statement of one vertex (assimp 5.2 would write past its vertex array)");
+    }
+}
+
 // OFF, as assimp's OFF reader (OFFLoader.cpp) reads it, with assimp's own
 // parsing functions: the header's flags ST, C, N, 4 and n, in that order,
 // then OFF, an optional dimension, and the vertex, face and edge counts
@@ -804,6 +885,7 @@ void checkDeclaredSizes(const std::filesystem::path& file, const std::string& na
         (head.starts_with("\xff\xfe") || head.starts_with("\xfe\xff") || head.find('\0') != head.npos))
         throw InputError(name + ": is UTF-16 or binary, not text (" + lowercase(ext.substr(1)) +
                          " files are ASCII or UTF-8)");
+    if (ext == ".obj") checkObjLines(whole(), name);
 
     // Two importers claim .gltf and .glb, so assimp sniffs their content and,
     // when neither takes it, offers it to every importer it has (a .gltf

@@ -184,6 +184,13 @@ const std::vector<BadMesh>& badMeshes() {
         BadMesh{"off_comment_cr.off", "declares 4000000000 vertices and 1 faces"},
         BadMesh{"off_utf8_bom.off", "declares 4000000000 vertices and 1 faces"},
         BadMesh{"off_dropped_faces.off", "more face lines of 0 or over 9 vertices than the 1 faces"},
+        // OBJ `l` statements of one vertex, as assimp's reader splits and
+        // parses them (fuzz_mesh: a heap overflow), and one it reads past.
+        BadMesh{"obj_line_one_vertex.obj", "line 1: an 'l' statement of one vertex"},
+        BadMesh{"obj_line_one_vertex_continued.obj", "line 4: an 'l' statement of one vertex"},
+        BadMesh{"obj_line_one_vertex_cr.obj", "line 1: an 'l' statement of one vertex"},
+        BadMesh{"obj_line_one_vertex_after_continuation.obj", "line 1: an 'l' statement of one vertex"},
+        BadMesh{"obj_line_fourth_slot.obj", "line 6: an 'l' statement that assimp's reader would read past its end"},
         BadMesh{"huge_vertices.ply", "declares 4000000000 vertex"},
         BadMesh{"huge_faces_binary.ply", "300000000 face elements"},
         BadMesh{"huge_list.ply", "face 0 declares a list of 300000000 values"},

@@ -274,3 +274,16 @@ write("gltf_ase_keywords.gltf", json.dumps({"asset": "*3DSMAX_ASCIIEXPORT 200 *S
 write("off_comment_cr.off", "OFF\n# a comment that ends at a carriage return\r4000000000 1 0\n0 0 0\n")
 write("off_utf8_bom.off", b"\xef\xbb\xbfOFF\n4000000000 1 0\n0 0 0\n")
 write("off_dropped_faces.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0\n0\n0\n3 0 1 2\n")
+
+# OBJ `l` statements of one vertex: assimp 5.2 copies a vertex it did not
+# count, and then fails ("bad vertex index") or, with a longer line after,
+# writes past its vertex array (the fuzz_mesh finding, minimised). Also one
+# found only after a line continuation and one in a file of CR line ends,
+# and one whose index after a normal's slot sends the parser on into bytes
+# its line buffer holds from earlier statements.
+TRI3 = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+write("obj_line_one_vertex.obj", "l 2\nv 1 0 0\nv 1 1 0\nv 0 1 0\nl 2\nl 2 3 4\n")
+write("obj_line_one_vertex_continued.obj", TRI3 + "l \\\n1\nl 1 2 3\n")
+write("obj_line_one_vertex_cr.obj", TRI3.replace("\n", "\r") + "l 1\rl 1 2 3\r")
+write("obj_line_one_vertex_after_continuation.obj", "\\\n" + "l 2\nv 1 0 0\nv 1 1 0\nv 0 1 0\nl 2\nl 2 3 4\n")
+write("obj_line_fourth_slot.obj", TRI3 + "vt 0 0\nvn 0 0 1\nl 1/1/1/1 2\nf 1 2 3\n")
