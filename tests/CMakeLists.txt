@@ -62,7 +62,14 @@ vkshade_gpu_test(test_robust test_robust.cpp)
 vkshade_gpu_test(test_embedding test_embedding.cpp)
 vkshade_gpu_test(test_backends test_backends.cpp)
 vkshade_gpu_test(test_split test_split.cpp)
-vkshade_gpu_test(test_fast_paths test_fast_paths.cpp)
+# Its cases took 950 s and more in one process on a slower 2-core machine,
+# past ctest's 900 s: the longest five (80-100 s each) run on their own.
+vkshade_gpu_test(test_fast_paths test_fast_paths.cpp
+                 OWN_CTEST FastPaths.TexelLoadsGiveTheStorageBufferBits
+                           FastPaths.PlanesAgreeWithTheEdgeScanlineForm
+                           FastPaths.PixelPairsGiveTheReferenceBits
+                           FastPaths.FusedTilesGiveTheReferenceBits
+                           FastPaths.BinnedTilesSkipOnlyHiddenBackFaces)
 # Its three allocation sweeps of the compute backend take 180-330 s each in the debug build.
 vkshade_gpu_test(test_faults test_faults.cpp
                  OWN_CTEST Faults.EveryFailedAllocationIsReportedAndRecoverableCompute
@@ -117,7 +124,12 @@ target_compile_definitions(test_pictures PRIVATE VKSHADE_CLI_DEFAULT="$<TARGET_F
 # timings yet, so ctest would start these last, by number; their COST (about
 # their seconds in the debug build on a 2-core machine) starts the longest first.
 foreach(test_cost IN ITEMS test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableComputeSplit:330
-                           test_fast_paths:380
+                           test_fast_paths:500
+                           test_fast_paths.FastPaths.TexelLoadsGiveTheStorageBufferBits:100
+                           test_fast_paths.FastPaths.PlanesAgreeWithTheEdgeScanlineForm:100
+                           test_fast_paths.FastPaths.PixelPairsGiveTheReferenceBits:90
+                           test_fast_paths.FastPaths.FusedTilesGiveTheReferenceBits:85
+                           test_fast_paths.FastPaths.BinnedTilesSkipOnlyHiddenBackFaces:80
                            test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableComputeStaging:250
                            test_faults.Faults.EveryFailedAllocationIsReportedAndRecoverableCompute:180
                            test_split:195 test_cli_meshes:165 test_render:96 test_cli:91 test_robust:85
